@@ -1,0 +1,123 @@
+"""The nonlinear ABS maneuvering model (MODEL.md sections 3-5): hull forces and equations of motion.
+
+State vector (SI, radians): ``[u, v, r, x0, y0, psi, delta]`` - surge and sway speed (m/s), yaw
+rate (rad/s), north and east position (m), heading (rad, clockwise from north) and rudder angle
+(rad, positive turns the ship to port). Inputs: the command speed ``u_c`` (m/s) and the rudder rate
+(rad/s) of the steering gear during the current phase of a maneuver.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+STATE_NAMES = ("u", "v", "r", "x0", "y0", "psi", "delta")
+
+
+class ModelValidityError(ValueError):
+    """Raised when a state leaves the model's range of validity (the model needs u > 0)."""
+
+
+def coefficient_set(eta):
+    """Return the index 0-3 of the thrust-resistance set for eta = u_c/u (MODEL.md section 5)."""
+    if eta >= 2.0:
+        return 0
+    if eta >= 0.0:
+        return 1
+    if eta >= -1.0:
+        return 2
+    return 3
+
+
+def thrust_minus_resistance_prime(d, eta):
+    """Return the nondimensional (a_i + b_i eta + c_i eta^2) with the set chosen by eta."""
+    i = coefficient_set(eta)
+    return d.a[i] + d.b[i] * eta + d.c[i] * eta * eta
+
+
+def hull_forces_prime(d, vp, rp, delta, eta):
+    """Return (X', Y', N'), the nondimensional hull forces of MODEL.md section 5.
+
+    ``d`` is a :class:`~maneuverlib.ship.Derivatives`; ``vp = v/u``, ``rp = r L/u``, ``delta`` in
+    rad, ``eta = u_c/u``. Terms named with ``n`` carry ``e = eta - 1`` (``nn``: ``e^2``).
+    """
+    e = eta - 1.0
+    avp, arp, adelta = abs(vp), abs(rp), abs(delta)
+    x = (thrust_minus_resistance_prime(d, eta)
+         + d.Xvr * vp * rp + d.Xvv * vp * vp + d.Xrr * rp * rp + d.Xdd * delta * delta
+         + d.Xvvn * vp * vp * e + d.Xddnn * delta * delta * e * e)
+    y = (d.Ys + d.Yv * vp + d.Yr * rp + d.Yvv * vp * avp + d.Yvr * vp * arp + d.Yd * delta
+         + d.Ydr * adelta * rp
+         + (d.Ysn + d.Yvn * vp + d.Yrn * rp + d.Yvvn * vp * avp + d.Ydn * delta) * e)
+    n = (d.Ns + d.Nv * vp + d.Nr * rp + d.Nvv * vp * avp + d.Nrr * rp * arp + d.Nvr * avp * rp
+         + d.Nd * delta + d.Ndr * adelta * rp
+         + (d.Nsn + d.Nvn * vp + d.Nrn * rp + d.Nvvn * vp * avp + d.Ndn * delta) * e)
+    return x, y, n
+
+
+def hull_forces(ship, u, v, r, delta, u_c):
+    """Return the dimensional hull forces (X_H in N, Y_H in N, N_H in N m) at one state."""
+    if not u > 0:
+        raise ModelValidityError(f"surge speed u = {u!r} m/s is outside the model's validity "
+                                 f"(the ABS model needs u > 0)")
+    L = ship.L_m
+    xp, yp, np_ = hull_forces_prime(ship.derivatives, v / u, r * L / u, delta, u_c / u)
+    q = 0.5 * ship.rho_kg_m3 * L * L * u * u
+    return xp * q, yp * q, np_ * q * L
+
+
+def mass_matrix(ship):
+    """Return the 3x3 mass matrix (kg, kg m, kg m^2) multiplying [u_dot, v_dot, r_dot]."""
+    d, k, L = ship.derivatives, 0.5 * ship.rho_kg_m3, ship.L_m
+    m = k * L**3 * ship.m_prime
+    iz = k * L**5 * ship.Iz_prime
+    return np.array([
+        [m - k * L**3 * d.Xup, 0.0, 0.0],
+        [0.0, m - k * L**3 * d.Yvp, -k * L**4 * d.Yrp],
+        [0.0, -k * L**4 * d.Nvp, iz - k * L**5 * d.Nrp],
+    ])
+
+
+@dataclass(frozen=True)
+class Model:
+    """A ship prepared for simulation: the inverse mass matrix is computed once, here."""
+
+    ship: object
+    inverse_mass: tuple  # row-major 3x3, as plain floats for a fast right-hand side
+
+    def rhs(self, t, state, u_c, delta_rate):
+        """Return d(state)/dt for solve_ivp; delta_rate (rad/s) is the steering gear's current rate."""
+        u, v, r, _, _, psi, delta = state
+        if not u > 0:
+            raise ModelValidityError(f"surge speed u = {u:.4g} m/s at t = {t:.1f} s is outside "
+                                     f"the model's validity (the ABS model needs u > 0)")
+        ship = self.ship
+        L = ship.L_m
+        xp, yp, np_ = hull_forces_prime(ship.derivatives, v / u, r * L / u, delta, u_c / u)
+        q = 0.5 * ship.rho_kg_m3 * L * L * u * u
+        mass = ship.mass_kg
+        fx = xp * q + mass * v * r
+        fy = yp * q - mass * u * r
+        fn = np_ * q * L
+        i = self.inverse_mass
+        cos_psi, sin_psi = math.cos(psi), math.sin(psi)
+        return np.array([
+            i[0] * fx,
+            i[4] * fy + i[5] * fn,
+            i[7] * fy + i[8] * fn,
+            u * cos_psi - v * sin_psi,
+            u * sin_psi + v * cos_psi,
+            r,
+            delta_rate,
+        ])
+
+
+def prepare(ship):
+    """Return a Model for ship, with its mass matrix inverted once."""
+    inverse = np.linalg.inv(mass_matrix(ship))
+    return Model(ship=ship, inverse_mass=tuple(float(x) for x in inverse.ravel()))
+
+
+def accelerations(ship, u, v, r, delta, u_c):
+    """Return (u_dot, v_dot, r_dot) in m/s^2 and rad/s^2 at one state (for checks and tables)."""
+    state = np.array([u, v, r, 0.0, 0.0, 0.0, delta])
+    return tuple(prepare(ship).rhs(0.0, state, u_c, 0.0)[:3])

@@ -1,0 +1,215 @@
+"""Exercises 1-2: a ball moving through air with quadratic drag.
+
+The drag force is ``F_d = 1/2 rho A Cd |V| V`` against the velocity, with ``A = pi d^2 / 4``
+(MODEL.md section 1). States are plain numpy arrays: ``[z, w]`` for the vertical drop (z up) and
+``[x, z, u, w]`` for the thrown ball. Everything is SI; names carry the unit at the boundary.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from . import validate
+from .datafiles import check_keys, data_dir, entry_value, read_toml
+
+# Tight tolerances are cheap here and make the closed-form comparisons exact to ~1e-9.
+RTOL, ATOL = 1e-10, 1e-12
+
+
+@dataclass(frozen=True)
+class Air:
+    """Properties of still air: density (kg/m^3), kinematic viscosity (m^2/s), gravity (m/s^2)."""
+
+    density_kg_m3: float
+    kinematic_viscosity_m2_s: float
+    g_m_s2: float
+
+
+@dataclass(frozen=True)
+class BallCase:
+    """One ball of the exercises: mass (kg), diameter (m), drag coefficient, start height (m)."""
+
+    mass_kg: float
+    diameter_m: float
+    drag_coefficient: float
+    height_m: float
+    speed_kmh: float = 0.0
+    elevation_deg: float = 0.0
+
+    @property
+    def area_m2(self):
+        """Frontal area pi d^2 / 4 in m^2."""
+        return math.pi * self.diameter_m**2 / 4
+
+
+def load_ball_cases(path=None):
+    """Return (air, drop_case, throw_case) read from data/balls.toml (or path)."""
+    path = path or data_dir() / "balls.toml"
+    doc = read_toml(path)
+    check_keys(doc, ["air", "drop", "throw"], path, "top level")
+    air_keys = ["density", "kinematic_viscosity", "g"]
+    check_keys(doc["air"], air_keys, path, "air")
+    air = Air(*(entry_value(doc["air"], key, path) for key in air_keys))
+    ball_keys = ["mass", "diameter", "drag_coefficient", "height"]
+    check_keys(doc["drop"], ball_keys, path, "drop")
+    drop_case = BallCase(*(entry_value(doc["drop"], key, path) for key in ball_keys))
+    check_keys(doc["throw"], ball_keys + ["speed", "elevation"], path, "throw")
+    throw_case = BallCase(*(entry_value(doc["throw"], key, path)
+                            for key in ball_keys + ["speed", "elevation"]))
+    return air, drop_case, throw_case
+
+
+def free_fall_rhs(t, state, m, rho, A, Cd, g):
+    """Return [dz/dt, dw/dt] for a ball falling vertically (z up) with quadratic drag."""
+    w = state[1]
+    return np.array([w, -g - rho * A * Cd * abs(w) * w / (2 * m)])
+
+
+def ball_path_rhs(t, state, m, rho, A, Cd, g):
+    """Return [dx/dt, dz/dt, du/dt, dw/dt] for a ball in the vertical x-z plane with quadratic drag."""
+    u, w = state[2], state[3]
+    drag_per_mass = rho * A * Cd * math.hypot(u, w) / (2 * m)
+    return np.array([u, w, -drag_per_mass * u, -g - drag_per_mass * w])
+
+
+def terminal_speed(m, rho, A, Cd, g):
+    """Return the terminal speed sqrt(2 m g / (rho A Cd)) in m/s, where drag balances weight."""
+    return math.sqrt(2 * m * g / (rho * A * Cd))
+
+
+def range_without_drag(speed_m_s, elevation_deg, height_m, g):
+    """Return the closed-form range (m) of a drag-free throw from height_m back to z = 0."""
+    theta = math.radians(elevation_deg)
+    u, w = speed_m_s * math.cos(theta), speed_m_s * math.sin(theta)
+    flight_time = (w + math.sqrt(w**2 + 2 * g * height_m)) / g
+    return u * flight_time
+
+
+def sphere_drag_coefficient_morrison(reynolds):
+    """Return Cd of a smooth sphere from Morrison's (2013) correlation, valid for Re up to 1e6."""
+    re = np.asarray(reynolds, dtype=float)
+    if np.any(re <= 0) or np.any(re > 1e6) or not np.all(np.isfinite(re)):
+        raise ValueError(f"reynolds must be in (0, 1e6] for Morrison's correlation, got {reynolds!r}")
+    cd = (24 / re
+          + 2.6 * (re / 5.0) / (1 + (re / 5.0) ** 1.52)
+          + 0.411 * (re / 2.63e5) ** -7.94 / (1 + (re / 2.63e5) ** -8.0)
+          + 0.25 * (re / 1e6) / (1 + re / 1e6))
+    return cd if cd.ndim else float(cd)
+
+
+@dataclass(frozen=True)
+class DropResult:
+    """A vertical drop: fall time (s), terminal speed (m/s), impact speed (m/s) and the time series."""
+
+    fall_time_s: float
+    terminal_speed_m_s: float
+    impact_speed_m_s: float
+    series: pd.DataFrame
+
+
+@dataclass(frozen=True)
+class ThrowResult:
+    """A throw: range (m), flight time (s), apex height (m), impact speed (m/s) and the path."""
+
+    range_m: float
+    flight_time_s: float
+    apex_m: float
+    impact_speed_m_s: float
+    series: pd.DataFrame
+
+
+def _ground(t, state, *args):
+    """Event function: height above the ground (state index 0 for a drop, 1 for a throw)."""
+    return state[0] if len(state) == 2 else state[1]
+
+
+_ground.terminal = True
+_ground.direction = -1
+
+
+def _sampled(solution, t_end, names, points=400):
+    """Return the dense solution on an even grid up to t_end as a DataFrame indexed by time."""
+    t = np.linspace(0.0, t_end, points)
+    frame = pd.DataFrame(solution.sol(t).T, columns=names, index=pd.Index(t, name="t_s"))
+    frame.iloc[-1] = solution.y_events[0][0]  # the exact landing state, not an interpolant
+    return frame
+
+
+def drop(mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None, air=None,
+         cd_of_reynolds=None):
+    """Return a DropResult for a ball released at rest; defaults are Exercise 1's table-tennis ball.
+
+    ``cd_of_reynolds`` (a function of Re) replaces the constant drag coefficient, for the extension.
+    """
+    default_air, case, _ = load_ball_cases()
+    air = air or default_air
+    m = validate.positive("mass_kg", case.mass_kg if mass_kg is None else mass_kg)
+    d = validate.positive("diameter_m", case.diameter_m if diameter_m is None else diameter_m)
+    cd = validate.positive("drag_coefficient",
+                           case.drag_coefficient if drag_coefficient is None else drag_coefficient)
+    z0 = validate.positive("height_m", case.height_m if height_m is None else height_m)
+    rho = validate.positive("air density", air.density_kg_m3)
+    g, nu, area = air.g_m_s2, air.kinematic_viscosity_m2_s, math.pi * d**2 / 4
+
+    if cd_of_reynolds is None:
+        rhs = free_fall_rhs
+        args = (m, rho, area, cd, g)
+    else:
+        def rhs(t, state):
+            reynolds = max(abs(state[1]) * d / nu, 1e-3)  # at rest the drag is zero anyway
+            return free_fall_rhs(t, state, m, rho, area, cd_of_reynolds(reynolds), g)
+        args = ()
+    solution = solve_ivp(rhs, (0.0, 1e4), [z0, 0.0], args=args, events=_ground,
+                         dense_output=True, rtol=RTOL, atol=ATOL)
+    fall_time = float(solution.t_events[0][0])
+    series = _sampled(solution, fall_time, ["z_m", "w_m_s"])
+    return DropResult(fall_time_s=fall_time,
+                      terminal_speed_m_s=terminal_speed(m, rho, area, cd, g),
+                      impact_speed_m_s=abs(float(solution.y_events[0][0][1])),
+                      series=series)
+
+
+def throw(drag=True, mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None,
+          speed_kmh=None, elevation_deg=None, air=None):
+    """Return a ThrowResult for a ball thrown from height_m; defaults are Exercise 2's ball."""
+    default_air, _, case = load_ball_cases()
+    air = air or default_air
+    m = validate.positive("mass_kg", case.mass_kg if mass_kg is None else mass_kg)
+    d = validate.positive("diameter_m", case.diameter_m if diameter_m is None else diameter_m)
+    cd = validate.positive("drag_coefficient",
+                           case.drag_coefficient if drag_coefficient is None else drag_coefficient)
+    z0 = validate.finite("height_m", case.height_m if height_m is None else height_m)
+    if z0 < 0:
+        raise ValueError(f"height_m must be >= 0, got {height_m!r}")
+    speed = validate.positive("speed_kmh", case.speed_kmh if speed_kmh is None else speed_kmh) / 3.6
+    elevation = validate.in_range("elevation_deg",
+                                  case.elevation_deg if elevation_deg is None else elevation_deg,
+                                  0.0, 90.0, "deg")
+    rho = validate.positive("air density", air.density_kg_m3)
+    theta = math.radians(elevation)
+    state0 = [0.0, z0, speed * math.cos(theta), speed * math.sin(theta)]
+    args = (m, rho if drag else 0.0, math.pi * d**2 / 4, cd, air.g_m_s2)
+    if z0 == 0.0:
+        state0[1] = 1e-12  # start just above the ground so the landing event is not the launch
+    solution = solve_ivp(ball_path_rhs, (0.0, 1e4), state0, args=args, events=_ground,
+                         dense_output=True, rtol=RTOL, atol=ATOL)
+    flight_time = float(solution.t_events[0][0])
+    landing = solution.y_events[0][0]
+    series = _sampled(solution, flight_time, ["x_m", "z_m", "u_m_s", "w_m_s"])
+    # The apex is where w = 0; find it on the dense output rather than on the samples.
+    apex_t = _apex_time(solution, flight_time)
+    return ThrowResult(range_m=float(landing[0]), flight_time_s=flight_time,
+                       apex_m=float(solution.sol(apex_t)[1]),
+                       impact_speed_m_s=math.hypot(landing[2], landing[3]),
+                       series=series)
+
+
+def _apex_time(solution, flight_time):
+    """Return the time (s) at which the vertical speed of a throw crosses zero."""
+    def w(t):
+        return solution.sol(t)[3]
+
+    return brentq(w, 0.0, flight_time, xtol=1e-12) if w(0.0) > 0 else 0.0

@@ -1,0 +1,143 @@
+"""Self-checks a student runs after writing an exercise's function.
+
+Each check evaluates the student's function and the reference at a few states, prints a short
+verdict, and returns a :class:`Verdict` (truthy when it passed). On a mismatch it compares the
+answer with typical mistakes and names the one it recognises, instead of a bare traceback.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import balls
+
+G = 9.81
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The outcome of a check: passed, a one-line message, and the recognised mistake (if any)."""
+
+    passed: bool
+    message: str
+    mistake: str = ""
+
+    def __bool__(self):
+        return self.passed
+
+    def __repr__(self):
+        return self.message
+
+
+def _evaluate(func, cases):
+    """Return the list of outputs of func at the cases, or raise with a readable message."""
+    outputs = []
+    for args in cases:
+        value = np.asarray(func(*args), dtype=float).ravel()
+        outputs.append(value)
+    return outputs
+
+
+def _compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, describe=None):
+    """Run student and reference at cases; recognise a mistake; print and return a Verdict."""
+    try:
+        got = _evaluate(student, cases)
+    except NotImplementedError:
+        verdict = Verdict(False, f"{name}: not written yet - fill in the cell marked 'YOUR CODE'.")
+        print("✗ " + verdict.message)
+        return verdict
+    except Exception as error:  # a student's bug: report it readably
+        verdict = Verdict(False, f"{name}: calling your function raised "
+                                 f"{type(error).__name__}: {error}")
+        print("✗ " + verdict.message)
+        return verdict
+    expected = _evaluate(reference, cases)
+    bad = [k for k, (a, b) in enumerate(zip(got, expected))
+           if a.shape != b.shape or not np.allclose(a, b, rtol=rtol, atol=atol)]
+    if not bad:
+        verdict = Verdict(True, f"{name}: matches the reference at all {len(cases)} test states. Well done!")
+        print("✓ " + verdict.message)
+        return verdict
+    for description, wrong in mistakes:
+        try:
+            wrong_out = _evaluate(wrong, cases)
+        except Exception:
+            continue
+        if all(a.shape == b.shape and np.allclose(a, b, rtol=rtol, atol=atol)
+               for a, b in zip(got, wrong_out)):
+            verdict = Verdict(False, f"{name}: looks like {description}.", mistake=description)
+            print("✗ " + verdict.message)
+            return verdict
+    k = bad[0]
+    where = describe(cases[k]) if describe else f"test state {k}"
+    verdict = Verdict(False, f"{name}: differs from the reference at {where}: expected "
+                             f"{np.round(expected[k], 6).tolist()}, got {np.round(got[k], 6).tolist()}.")
+    print("✗ " + verdict.message)
+    return verdict
+
+
+def _drop_cases():
+    """Return argument tuples of free_fall_rhs: at rest, falling, rising, and another ball."""
+    air, ball, _ = balls.load_ball_cases()
+    params = (ball.mass_kg, air.density_kg_m3, ball.area_m2, ball.drag_coefficient, air.g_m_s2)
+    other = (0.01, 1.0, 0.002, 0.8, 9.0)
+    return [(0.0, np.array([10.0, 0.0]), *params), (0.3, np.array([7.0, -4.0]), *params),
+            (0.1, np.array([2.0, 3.0]), *params), (0.0, np.array([1.0, -6.0]), *other)]
+
+
+def free_fall_rhs(student):
+    """Check a student's free_fall_rhs(t, state, m, rho, A, Cd, g) against the reference."""
+    def k(m, rho, A, Cd):
+        return rho * A * Cd / (2 * m)
+    mistakes = [
+        ("the acceleration at rest is not -g: check the sign or size of the gravity term",
+         lambda t, s, m, rho, A, Cd, g: [s[1], g - k(m, rho, A, Cd) * abs(s[1]) * s[1]]),
+        ("the sign of the drag force is wrong: drag must oppose the velocity",
+         lambda t, s, m, rho, A, Cd, g: [s[1], -g + k(m, rho, A, Cd) * abs(s[1]) * s[1]]),
+        ("the drag uses zdot**2 without abs(): then it pushes the ball down while it falls",
+         lambda t, s, m, rho, A, Cd, g: [s[1], -g - k(m, rho, A, Cd) * s[1] ** 2]),
+        ("the factor 1/2 of the drag formula is missing",
+         lambda t, s, m, rho, A, Cd, g: [s[1], -g - 2 * k(m, rho, A, Cd) * abs(s[1]) * s[1]]),
+        ("the drag force is not divided by the mass",
+         lambda t, s, m, rho, A, Cd, g: [s[1], -g - m * k(m, rho, A, Cd) * abs(s[1]) * s[1]]),
+        ("the first component must be the velocity zdot (the derivative of z)",
+         lambda t, s, m, rho, A, Cd, g: [s[0], -g - k(m, rho, A, Cd) * abs(s[1]) * s[1]]),
+    ]
+    return _compare("free_fall_rhs", student, balls.free_fall_rhs, _drop_cases(), mistakes,
+                    describe=lambda c: f"state [z, zdot] = {c[1].tolist()}")
+
+
+def _throw_cases():
+    """Return argument tuples of ball_path_rhs at several velocities."""
+    air, _, ball = balls.load_ball_cases()
+    params = (ball.mass_kg, air.density_kg_m3, ball.area_m2, ball.drag_coefficient, air.g_m_s2)
+    return [(0.0, np.array([0.0, 1.5, 11.8, 11.8]), *params),
+            (1.0, np.array([10.0, 5.0, 6.0, -3.0]), *params),
+            (0.5, np.array([3.0, 2.0, -2.0, 4.0]), *params),
+            (0.0, np.array([0.0, 1.0, 0.0, 0.0]), *params)]
+
+
+def ball_path_rhs(student):
+    """Check a student's ball_path_rhs(t, state, m, rho, A, Cd, g) against the reference."""
+    def wrong(drag_sign=-1.0, power=2, swap=False, gravity=-1.0, per_mass=True):
+        def f(t, s, m, rho, A, Cd, g):
+            u, w = s[2], s[3]
+            speed = math.hypot(u, w)
+            fd = 0.5 * rho * A * Cd * speed**power
+            c, sn = (u / speed, w / speed) if speed else (0.0, 0.0)
+            if swap:
+                c, sn = sn, c
+            ax = drag_sign * fd * c
+            az = drag_sign * fd * sn + gravity * m * g
+            scale = 1 / m if per_mass else 1.0
+            return [u, w, ax * scale, az * scale]
+        return f
+    mistakes = [
+        ("the drag pushes along the velocity instead of against it", wrong(drag_sign=1.0)),
+        ("the drag grows with the speed, not its square (F_d should use V^2)", wrong(power=1)),
+        ("cos and sin of the flight-path angle are swapped", wrong(swap=True)),
+        ("gravity has the wrong sign (z is up, so gravity is -m g)", wrong(gravity=1.0)),
+        ("the forces are not divided by the mass", wrong(per_mass=False)),
+    ]
+    return _compare("ball_path_rhs", student, balls.ball_path_rhs, _throw_cases(), mistakes,
+                    describe=lambda c: f"state [x, z, xdot, zdot] = {c[1].tolist()}")

@@ -1,0 +1,99 @@
+"""The IMO maneuvering standards, Resolution MSC.137(76) (MODEL.md section 9)."""
+import math
+from dataclasses import dataclass
+
+import pandas as pd
+
+from .maneuvers import circle_test, initial_turning_test, zigzag_test
+from .ship import load_ship
+
+
+@dataclass(frozen=True)
+class Criterion:
+    """One IMO criterion: what is judged, the value, its limit (same unit), and the verdict."""
+
+    name: str
+    value: float
+    limit: float
+    unit: str
+    basis: str
+
+    @property
+    def passed(self):
+        """True when the value is within the limit."""
+        return self.value <= self.limit
+
+
+def first_overshoot_limit_deg(l_over_v_s):
+    """Return the IMO limit (deg) of the 10/10 first overshoot for a given L/V in seconds."""
+    if l_over_v_s < 10:
+        return 10.0
+    if l_over_v_s >= 30:
+        return 20.0
+    return 5.0 + 0.5 * l_over_v_s
+
+
+def second_overshoot_limit_deg(l_over_v_s):
+    """Return the IMO limit (deg) of the 10/10 second overshoot for a given L/V in seconds."""
+    if l_over_v_s < 10:
+        return 25.0
+    if l_over_v_s >= 30:
+        return 40.0
+    return 17.5 + 0.75 * l_over_v_s
+
+
+def judge(L_m, speed_m_s, circle=None, initial_turning=None, zigzag_10=None, zigzag_20=None):
+    """Return the list of Criterion for whichever trial results are given (metrics dicts)."""
+    l_over_v = L_m / speed_m_s
+    found = []
+    if circle is not None:
+        found.append(Criterion("turning: advance", circle["advance_m"] / L_m, 4.5, "L",
+                               "35 deg turning circle"))
+        found.append(Criterion("turning: tactical diameter",
+                               circle["tactical_diameter_m"] / L_m, 5.0, "L", "35 deg turning circle"))
+    if initial_turning is not None:
+        found.append(Criterion("initial turning: track to 10 deg heading change",
+                               initial_turning["distance_m"] / L_m, 2.5, "L", "10 deg rudder"))
+    if zigzag_10 is not None:
+        found.append(Criterion("yaw checking: 10/10 first overshoot", zigzag_10["overshoots_deg"][0],
+                               first_overshoot_limit_deg(l_over_v), "deg",
+                               f"L/V = {l_over_v:.1f} s"))
+        found.append(Criterion("yaw checking: 10/10 second overshoot",
+                               zigzag_10["overshoots_deg"][1], second_overshoot_limit_deg(l_over_v),
+                               "deg", f"L/V = {l_over_v:.1f} s"))
+    if zigzag_20 is not None:
+        found.append(Criterion("yaw checking: 20/20 first overshoot", zigzag_20["overshoots_deg"][0],
+                               25.0, "deg", "20/20 zig-zag"))
+    return found
+
+
+def criteria_table(criteria):
+    """Return a DataFrame of criteria: value, limit, unit, margin and verdict."""
+    rows = [{"criterion": c.name, "value": c.value, "limit": c.limit, "unit": c.unit,
+             "margin": c.limit - c.value, "verdict": "pass" if c.passed else "FAIL", "basis": c.basis}
+            for c in criteria]
+    return pd.DataFrame(rows).set_index("criterion")
+
+
+def imo_criteria(ship=None, speed_kn=None, rate_deg_s=2.32):
+    """Run the IMO set of trials for ship and return (criteria table DataFrame, trial results dict).
+
+    The trials: 35 deg turning circles to port and starboard (the worse side is judged), the
+    10 deg initial turning test, and 10/10 and 20/20 zig-zags. Stopping (full astern) is outside
+    the model: the ABS model is valid only while u > 0, so no stopping criterion is judged.
+    """
+    ship = ship if ship is not None else load_ship()
+    speed_kn = ship.approach_speed_kn if speed_kn is None else speed_kn
+    port = circle_test(ship, speed_kn=speed_kn, rudder_deg=35.0, rate_deg_s=rate_deg_s)
+    starboard = circle_test(ship, speed_kn=speed_kn, rudder_deg=-35.0, rate_deg_s=rate_deg_s)
+    worse = max(port, starboard, key=lambda r: r.metrics["tactical_diameter_m"])
+    initial = initial_turning_test(ship, speed_kn=speed_kn, rate_deg_s=rate_deg_s)
+    z10 = zigzag_test(ship, speed_kn=speed_kn, rudder_deg=10, heading_deg=10, rate_deg_s=rate_deg_s,
+                      reversals=3)
+    z20 = zigzag_test(ship, speed_kn=speed_kn, rudder_deg=20, heading_deg=20, rate_deg_s=rate_deg_s,
+                      reversals=2)
+    speed_m_s = speed_kn * 1852.0 / 3600.0
+    found = judge(ship.L_m, speed_m_s, worse.metrics, initial.metrics, z10.metrics, z20.metrics)
+    results = {"circle_port": port, "circle_starboard": starboard, "initial_turning": initial,
+               "zigzag_10_10": z10, "zigzag_20_20": z20}
+    return criteria_table(found), results

@@ -1,0 +1,107 @@
+"""The linear sway-yaw model (MODEL.md section 8), linearised about u = u_c, v = r = delta = 0.
+
+In nondimensional time t' = t u / L:  M [v', r']' = D [v', r'] + b delta, with
+M = [[m' - Yvp, -Yrp], [-Nvp, Iz' - Nrp]], D = [[Yv, Yr - m'], [Nv, Nr]], b = [Yd, Nd].
+"""
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from scipy.integrate import solve_ivp
+
+from .ship import KNOT_M_S
+
+
+@dataclass(frozen=True)
+class LinearModel:
+    """The linear system of a ship: M, D, b (nondimensional) and the state matrix A = M^-1 D."""
+
+    M: np.ndarray
+    D: np.ndarray
+    b: np.ndarray
+    L_m: float
+
+    @property
+    def A(self):
+        """State matrix M^-1 D of [v', r'] in nondimensional time."""
+        return np.linalg.solve(self.M, self.D)
+
+    @property
+    def B(self):
+        """Input vector M^-1 b (per rad of rudder) in nondimensional time."""
+        return np.linalg.solve(self.M, self.b)
+
+
+def linear_model(ship):
+    """Return the LinearModel of ship about its straight course (eta = 1)."""
+    d, m = ship.derivatives, ship.m_prime
+    M = np.array([[m - d.Yvp, -d.Yrp], [-d.Nvp, ship.Iz_prime - d.Nrp]])
+    D = np.array([[d.Yv, d.Yr - m], [d.Nv, d.Nr]])
+    return LinearModel(M=M, D=D, b=np.array([d.Yd, d.Nd]), L_m=ship.L_m)
+
+
+def stability_index(ship):
+    """Return C = Yv Nr - Nv (Yr - m'): C > 0 course-stable, C < 0 course-unstable."""
+    d = ship.derivatives
+    return d.Yv * d.Nr - d.Nv * (d.Yr - ship.m_prime)
+
+
+def eigenvalues(ship, speed_kn=None):
+    """Return (nondimensional, per-second) eigenvalues of the linear sway-yaw system at speed_kn."""
+    speed = (speed_kn if speed_kn is not None else ship.approach_speed_kn) * KNOT_M_S
+    prime = np.linalg.eigvals(linear_model(ship).A)
+    prime = prime[np.argsort(prime.real)]
+    return prime, prime * speed / ship.L_m
+
+
+@dataclass(frozen=True)
+class Nomoto:
+    """Nomoto's models: second-order T1, T2, T3 and gain K (nondimensional), first-order T = T1+T2-T3."""
+
+    K_prime: float
+    T1_prime: float
+    T2_prime: float
+    T3_prime: float
+
+    @property
+    def T_prime(self):
+        """First-order time constant T' = T1' + T2' - T3'."""
+        return self.T1_prime + self.T2_prime - self.T3_prime
+
+    def in_seconds(self, speed_m_s, L_m):
+        """Return (K in 1/s, T in s) of the first-order model at a speed (m/s) and length (m)."""
+        return self.K_prime * speed_m_s / L_m, self.T_prime * L_m / speed_m_s
+
+
+def nomoto(ship):
+    """Return the Nomoto constants of the linear model: r/delta = K (1 + T3 s)/((1 + T1 s)(1 + T2 s))."""
+    lin = linear_model(ship)
+    M, D, b = lin.M, lin.D, lin.b
+    det_d = np.linalg.det(D)  # equals the stability index C
+    gain = (D[1, 0] * b[0] - D[0, 0] * b[1]) / det_d
+    t_sum = -(M[0, 0] * D[1, 1] + M[1, 1] * D[0, 0] - M[0, 1] * D[1, 0] - M[1, 0] * D[0, 1]) / det_d
+    t_product = np.linalg.det(M) / det_d
+    roots = np.roots([1.0, -t_sum, t_product])  # T1 and T2 solve T^2 - (T1+T2) T + T1 T2 = 0
+    t1, t2 = sorted(roots.real, reverse=True)
+    t3 = (M[0, 0] * b[1] - M[1, 0] * b[0]) / (D[1, 0] * b[0] - D[0, 0] * b[1])
+    return Nomoto(K_prime=float(gain), T1_prime=float(t1), T2_prime=float(t2), T3_prime=float(t3))
+
+
+def linear_response(ship, rudder_deg, duration_s=1000.0, speed_kn=None, sample_s=1.0):
+    """Return a DataFrame (index t_s) of v (m/s), r (deg/s) and heading (deg) of the linear model
+    for a rudder step of rudder_deg at t = 0 (speed fixed at speed_kn)."""
+    speed = (speed_kn if speed_kn is not None else ship.approach_speed_kn) * KNOT_M_S
+    lin = linear_model(ship)
+    A, B, L = lin.A, lin.B, ship.L_m
+    delta = np.radians(rudder_deg)
+    scale = speed / L  # d/dt = (u/L) d/dt'
+
+    def rhs(t, y):
+        vr = A @ y[:2] + B * delta
+        return [scale * vr[0], scale * vr[1], scale * y[1]]
+
+    t = np.arange(0.0, duration_s + 1e-9, sample_s)
+    sol = solve_ivp(rhs, (0.0, duration_s), [0.0, 0.0, 0.0], t_eval=t, rtol=1e-9, atol=1e-12)
+    v_prime, r_prime, psi = sol.y
+    return pd.DataFrame({"v_m_s": v_prime * speed, "r_deg_s": np.degrees(r_prime * scale),
+                         "heading_deg": np.degrees(psi)}, index=pd.Index(sol.t, name="t_s"))

@@ -1,0 +1,234 @@
+"""The standard trials (MODEL.md section 9): straight run, turning circle, zig-zag, initial turning.
+
+Each trial returns a :class:`TrialResult`: the time series as a DataFrame (index ``t_s``; SI units
+and degrees) and ``metrics``, a dict of named numbers in metres, seconds and degrees.
+Rudder sign convention: positive ``rudder_deg`` turns the ship to port (MODEL.md section 2).
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from scipy.integrate import quad
+
+from . import validate
+from .abs_model import prepare
+from .rudder import DEFAULT_RATE_DEG_S, SteeringGear
+from .ship import KNOT_M_S, load_ship
+from .simulate import ATOL, RTOL, Crossing, Trajectory, run_phase
+
+MAX_SPEED_KN = 30.0
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """A simulated trial: its kind, settings, time series and metrics."""
+
+    kind: str
+    settings: dict
+    series: pd.DataFrame
+    metrics: dict
+    marks: dict = field(default_factory=dict)  # named instants: name -> (t_s, x0_m, y0_m, heading_deg)
+    L_m: float = float("nan")
+
+
+def _setup(ship, speed_kn, rate_deg_s):
+    """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs."""
+    ship = ship if ship is not None else load_ship()
+    speed = validate.in_range("speed_kn", speed_kn, 0.5, MAX_SPEED_KN, "kn")
+    gear = SteeringGear(rate_deg_s=rate_deg_s)
+    return ship, prepare(ship), speed * KNOT_M_S, gear
+
+
+def _initial_state(u_c):
+    """Return the state of a ship running straight ahead at u = u_c, rudder amidships."""
+    return np.array([u_c, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+
+
+def _mark(t, state):
+    """Return a (t_s, x0_m, y0_m, heading_deg) tuple for a plot mark."""
+    return (float(t), float(state[3]), float(state[4]), math.degrees(state[5]))
+
+
+def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, rate_deg_s=None,
+                 sample_s=1.0, rtol=RTOL, atol=ATOL):
+    """Return a TrialResult for a run from straight ahead at speed_kn with a fixed rudder.
+
+    ``rate_deg_s=None`` puts the rudder at ``rudder_deg`` from t = 0 (Exercise 4).
+    """
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    command = gear.command_rad(rudder_deg)
+    duration = validate.in_range("duration_s", duration_s, 1.0, 36000.0, "s")
+    trajectory = Trajectory()
+    t, state, _ = run_phase(model, trajectory, 0.0, _initial_state(u_c), duration, u_c, command,
+                            gear, rtol=rtol, atol=atol)
+    final = {
+        "u_m_s": float(state[0]), "v_m_s": float(state[1]), "r_deg_s": math.degrees(state[2]),
+        "heading_deg": math.degrees(state[5]), "x0_m": float(state[3]), "y0_m": float(state[4]),
+    }
+    settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, duration_s=duration,
+                    rate_deg_s=rate_deg_s)
+    return TrialResult("straight", settings, trajectory.frame(sample_s), final, L_m=ship.L_m)
+
+
+def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
+                rate_deg_s=DEFAULT_RATE_DEG_S, duration_s=1200.0, sample_s=1.0, rtol=RTOL,
+                atol=ATOL):
+    """Return a TrialResult of a turning circle: straight until execute_s, then rudder_deg.
+
+    Metrics (from the position and heading at execute): ``advance_m``, ``transfer_m`` (at 90 deg
+    of heading change), ``tactical_diameter_m`` (across, at 180 deg), ``time_to_90_s``,
+    ``time_to_180_s`` (from execute), and the steady turn at the end of the run:
+    ``steady_speed_ratio``, ``steady_drift_deg`` (atan2(-v, u), signed), ``steady_yaw_rate_deg_s``
+    (signed) and ``steady_turning_diameter_m`` (2 U/|r|). Transfer and tactical diameter are
+    positive towards the side of the turn; ``turn_side`` says which side.
+    """
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    command = gear.command_rad(rudder_deg)
+    if rudder_deg == 0:
+        raise ValueError("rudder_deg must not be 0 for a turning circle (the limits are -35 to 35 deg)")
+    execute = validate.in_range("execute_s", execute_s, 0.0, 3600.0, "s")
+    duration = validate.in_range("duration_s", duration_s, execute + 60.0, 36000.0, "s")
+    turn = -1.0 if command > 0 else 1.0  # port turns decrease the heading
+
+    trajectory = Trajectory()
+    state = _initial_state(u_c)
+    t = 0.0
+    if execute > 0:
+        t, state, _ = run_phase(model, trajectory, 0.0, state, execute, u_c, 0.0, gear,
+                                rtol=rtol, atol=atol)
+    x_e, y_e, psi_e = state[3], state[4], state[5]
+    watch = [Crossing(f"turned_{angle}", _heading_change(psi_e, turn, angle), 0)
+             for angle in (10, 90, 180, 360)]
+    t, state, _ = run_phase(model, trajectory, t, state, duration, u_c, command, gear,
+                            watch=watch, rtol=rtol, atol=atol)
+    metrics, marks = {}, {"execute": _mark(execute, trajectory.state_at(execute))}
+    along, across = math.cos(psi_e), math.sin(psi_e)
+    for angle in (90, 180):
+        hit = trajectory.first(f"turned_{angle}")
+        if hit is None:
+            raise ValueError(f"the heading did not change by {angle} deg within duration_s = "
+                             f"{duration:g} s; increase duration_s")
+        th, sh = hit
+        dx, dy = sh[3] - x_e, sh[4] - y_e
+        metrics[f"time_to_{angle}_s"] = float(th - execute)
+        marks[f"turned_{angle}"] = _mark(th, sh)
+        if angle == 90:
+            metrics["advance_m"] = float(dx * along + dy * across)
+            metrics["transfer_m"] = float(turn * (-dx * across + dy * along))
+        else:
+            metrics["tactical_diameter_m"] = float(turn * (-dx * across + dy * along))
+    u, v, r = state[0], state[1], state[2]
+    speed = math.hypot(u, v)
+    metrics.update(
+        steady_speed_ratio=speed / u_c,
+        steady_drift_deg=math.degrees(math.atan2(-v, u)),
+        steady_yaw_rate_deg_s=math.degrees(r),
+        steady_turning_diameter_m=2 * speed / abs(r),
+    )
+    settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, execute_s=execute,
+                    rate_deg_s=rate_deg_s, duration_s=duration)
+    result_metrics = {k: float(v) for k, v in metrics.items()}
+    result_metrics["turn_side"] = "port" if turn < 0 else "starboard"
+    return TrialResult("circle", settings, trajectory.frame(sample_s), result_metrics, marks,
+                       L_m=ship.L_m)
+
+
+def _heading_change(psi_ref, turn, angle_deg):
+    """Return fn(t, state) that crosses zero when the heading has turned angle_deg to the turn side."""
+    target = psi_ref + turn * math.radians(angle_deg)
+    return lambda t, y: y[5] - target
+
+
+def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
+                rate_deg_s=DEFAULT_RATE_DEG_S, reversals=4, sample_s=1.0, rtol=RTOL, atol=ATOL):
+    """Return a TrialResult of a zig-zag rudder_deg/heading_deg; the first rudder is to port.
+
+    The rudder is executed at t = 0. Each reversal happens when the heading has changed by
+    heading_deg to the side of the turn; the run ends at the heading's extreme after the last of
+    ``reversals`` reversals. Metrics: ``overshoots_deg`` (list, one per reversal),
+    ``initial_turning_time_s`` (execute to first reversal), ``time_to_check_yaw_s`` (list: reversal
+    to the heading's extreme), ``period_s`` (first to third reversal), ``reversal_times_s``.
+    """
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    command = gear.command_rad(rudder_deg)
+    if command <= 0:
+        raise ValueError(f"rudder_deg must be > 0 for a zig-zag (first rudder to port), "
+                         f"at most {gear.max_rudder_deg:g} deg, got {rudder_deg!r}")
+    check = math.radians(validate.in_range("heading_deg", heading_deg, 1.0, 90.0, "deg"))
+    reversals = int(validate.in_range("reversals", reversals, 1, 20))
+    trajectory = Trajectory()
+    state = _initial_state(u_c)
+    t, psi0 = 0.0, 0.0
+    side = -1.0  # positive rudder turns to port: the heading decreases first
+    reversal_times, extremes, marks = [], [], {"execute": _mark(0.0, state)}
+    yaw_extreme = Crossing("yaw_extreme", lambda _t, y: y[2], 0)
+    t_limit = 20000.0
+    for k in range(reversals + 1):
+        if k < reversals:
+            target = psi0 + side * check
+            stop = Crossing("reversal", (lambda tgt: (lambda _t, y: y[5] - tgt))(target), int(side))
+        else:
+            stop = None
+        watch = [yaw_extreme] if k > 0 else []
+        trajectory.crossings.pop("yaw_extreme", None)
+        t_phase_start = t
+        if stop is None:
+            # After the last reversal, run just to the heading's extreme.
+            stop = Crossing("last_extreme", lambda _t, y, s=side: y[2], int(side))
+        t, state, stopped = run_phase(model, trajectory, t, state, t_limit, u_c, command, gear,
+                                      watch=watch, stop=stop, rtol=rtol, atol=atol)
+        if not stopped:
+            raise ValueError("the zig-zag did not reach its check heading; the rudder is too small "
+                             "to turn this ship against its instability")
+        if k > 0:
+            # The yaw rate passes zero once between two reversals: that is the heading's extreme.
+            hits = trajectory.crossings.get("yaw_extreme", [])
+            hit = next(((th, sh) for th, sh in hits if th > t_phase_start), None)
+            if hit is None and stop.name == "last_extreme":
+                hit = (t, state)
+            if hit is None:
+                raise RuntimeError("no heading extreme found between two reversals")
+            extremes.append(hit)
+            marks[f"extreme_{k}"] = _mark(*hit)
+        if k < reversals:
+            reversal_times.append(t)
+            marks[f"reversal_{k + 1}"] = _mark(t, state)
+            command, side = -command, -side
+    overshoots = [abs(math.degrees(sh[5] - psi0)) - math.degrees(check) for _, sh in extremes]
+    check_times = [te - tr for (te, _), tr in zip(extremes, reversal_times)]
+    metrics = {
+        "overshoots_deg": [float(x) for x in overshoots],
+        "initial_turning_time_s": float(reversal_times[0]),
+        "time_to_check_yaw_s": [float(x) for x in check_times],
+        "period_s": float(reversal_times[2] - reversal_times[0]) if reversals >= 3 else float("nan"),
+        "reversal_times_s": [float(x) for x in reversal_times],
+    }
+    settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=heading_deg,
+                    rate_deg_s=rate_deg_s, reversals=reversals)
+    return TrialResult("zigzag", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m)
+
+
+def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
+                         rate_deg_s=DEFAULT_RATE_DEG_S, rtol=RTOL, atol=ATOL):
+    """Return a TrialResult with ``distance_m``: the track length from execute (t = 0) until the
+    heading has changed heading_deg, and ``time_s`` to get there (IMO initial turning ability)."""
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    command = gear.command_rad(rudder_deg)
+    if command == 0:
+        raise ValueError("rudder_deg must not be 0 for an initial turning test (-35 to 35 deg)")
+    change = validate.in_range("heading_deg", heading_deg, 1.0, 90.0, "deg")
+    turn = -1.0 if command > 0 else 1.0
+    trajectory = Trajectory()
+    stop = Crossing("turned", _heading_change(0.0, turn, change), 0)
+    t, state, stopped = run_phase(model, trajectory, 0.0, _initial_state(u_c), 3600.0, u_c, command,
+                                  gear, stop=stop, rtol=rtol, atol=atol)
+    if not stopped:
+        raise ValueError(f"the heading did not change by {change:g} deg within an hour")
+    distance = 0.0
+    for start, end, sol in trajectory.pieces:
+        distance += quad(lambda s: math.hypot(*sol(s)[:2]), start, end, epsabs=1e-6, epsrel=1e-10)[0]
+    metrics = {"distance_m": distance, "time_s": t}
+    settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=change, rate_deg_s=rate_deg_s)
+    return TrialResult("initial_turning", settings, trajectory.frame(1.0), metrics,
+                       {"turned": _mark(t, state)}, L_m=ship.L_m)
