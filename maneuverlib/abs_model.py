@@ -86,7 +86,8 @@ class Model:
 
     def rhs(self, t, state, u_c, delta_rate):
         """Return d(state)/dt for solve_ivp; delta_rate (rad/s) is the steering gear's current rate."""
-        u, v, r, _, _, psi, delta = state
+        # Python floats: scalar arithmetic on them is several times faster than on numpy scalars.
+        u, v, r, _, _, psi, delta = state.tolist()
         if not u > 0:
             raise ModelValidityError(f"surge speed u = {u:.4g} m/s at t = {t:.1f} s is outside "
                                      f"the model's validity (the ABS model needs u > 0)")

@@ -141,3 +141,78 @@ def ball_path_rhs(student):
     ]
     return _compare("ball_path_rhs", student, balls.ball_path_rhs, _throw_cases(), mistakes,
                     describe=lambda c: f"state [x, z, xdot, zdot] = {c[1].tolist()}")
+
+
+def _abs_cases(ship, count=12, seed=7):
+    """Return argument tuples (t, [u, v, r], ship, u_c, delta) spread over the model's range."""
+    from .ship import KNOT_M_S
+    rng = np.random.default_rng(seed)
+    u_c = ship.approach_speed_kn * KNOT_M_S
+    cases = [(0.0, np.array([u_c, 0.0, 0.0]), ship, u_c, 0.0)]  # self-propulsion, rudder amidships
+    for k in range(count):
+        u = u_c * rng.uniform(0.35, 1.15)  # eta from about 0.9 to 2.9: sets 1 and 2
+        v = rng.normal(0.0, 0.1 * u)
+        r = rng.normal(0.0, 0.4 * u / ship.L_m)
+        delta = rng.uniform(-0.6, 0.6)
+        cases.append((float(k), np.array([u, v, r]), ship, u_c, delta))
+    return cases
+
+
+def _abs_variant(rigid_body=True, cross_flow=True, loading=True, sets=True, added_mass=True,
+                 moment_length=True):
+    """Return an abs_eom with one typical mistake switched on (for recognising it)."""
+    from .abs_model import coefficient_set
+
+    def f(t, eta_state, ship, u_c, delta):
+        u, v, r = eta_state[:3]
+        d, L = ship.derivatives, ship.L_m
+        vp, rp, eta = v / u, r * L / u, u_c / u
+        e = eta - 1.0 if loading else 0.0
+        i = coefficient_set(eta) if sets else 1
+        x = (d.a[i] + d.b[i] * eta + d.c[i] * eta**2 + d.Xvr * vp * rp + d.Xvv * vp**2
+             + d.Xrr * rp**2 + d.Xdd * delta**2 + d.Xvvn * vp**2 * e + d.Xddnn * delta**2 * e**2)
+        yvr = vp * abs(rp) if cross_flow else abs(vp) * rp
+        nvr = abs(vp) * rp if cross_flow else vp * abs(rp)
+        y = (d.Ys + d.Yv * vp + d.Yr * rp + d.Yvv * vp * abs(vp) + d.Yvr * yvr + d.Yd * delta
+             + d.Ydr * abs(delta) * rp
+             + (d.Ysn + d.Yvn * vp + d.Yrn * rp + d.Yvvn * vp * abs(vp) + d.Ydn * delta) * e)
+        n = (d.Ns + d.Nv * vp + d.Nr * rp + d.Nvv * vp * abs(vp) + d.Nrr * rp * abs(rp) + d.Nvr * nvr
+             + d.Nd * delta + d.Ndr * abs(delta) * rp
+             + (d.Nsn + d.Nvn * vp + d.Nrn * rp + d.Nvvn * vp * abs(vp) + d.Ndn * delta) * e)
+        k = 0.5 * ship.rho_kg_m3
+        q = k * L**2 * u**2
+        m, iz = k * L**3 * ship.m_prime, k * L**5 * ship.Iz_prime
+        scale = 1.0 if added_mass else 0.0
+        M = np.array([[m - scale * k * L**3 * d.Xup, 0, 0],
+                      [0, m - scale * k * L**3 * d.Yvp, -scale * k * L**4 * d.Yrp],
+                      [0, -scale * k * L**4 * d.Nvp, iz - scale * k * L**5 * d.Nrp]])
+        rb = 1.0 if rigid_body else 0.0
+        rhs = [x * q + rb * m * v * r, y * q - rb * m * u * r, n * q * (L if moment_length else 1.0)]
+        return np.linalg.solve(M, rhs)
+    return f
+
+
+def abs_eom(student, ship=None):
+    """Check a student's abs_eom(t, [u, v, r], ship, u_c, delta) -> [u_dot, v_dot, r_dot]."""
+    from .abs_model import accelerations
+    from .ship import load_ship
+    ship = ship if ship is not None else load_ship()
+    mistakes = [
+        ("the rigid-body terms m v r (surge) and -m u r (sway) of the equations of motion are missing",
+         _abs_variant(rigid_body=False)),
+        ("the cross-flow pairing is swapped: Yvr multiplies v'|r'| and Nvr multiplies |v'| r'",
+         _abs_variant(cross_flow=False)),
+        ("the propeller-loading terms (names ending in n) do not carry the factor (eta - 1)",
+         _abs_variant(loading=False)),
+        ("the thrust-resistance set does not follow eta (set 1 for eta >= 2, set 2 for 0 <= eta < 2)",
+         _abs_variant(sets=False)),
+        ("the added masses (Xup, Yvp, Yrp, Nvp, Nrp) are missing from the mass matrix",
+         _abs_variant(added_mass=False)),
+        ("the yaw moment lacks one factor L: N = (rho/2) L^3 u^2 N'", _abs_variant(moment_length=False)),
+    ]
+
+    def reference(t, eta_state, ship_, u_c, delta):
+        return accelerations(ship_, eta_state[0], eta_state[1], eta_state[2], delta, u_c)
+
+    return _compare("abs_eom", student, reference, _abs_cases(ship), mistakes, rtol=1e-8, atol=1e-14,
+                    describe=lambda c: f"u, v, r = {np.round(c[1], 5).tolist()}, delta = {c[4]:.3f} rad")

@@ -100,7 +100,8 @@ def cmd_criteria(args):
 
 def cmd_bench(args):
     from .bench import main as bench_main
-    bench_main()
+    if bench_main() != 0:
+        raise ValueError("benchmark metrics disagree with the tight-tolerance runs")
 
 
 def cmd_student(args):

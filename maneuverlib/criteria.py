@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import pandas as pd
 
-from .maneuvers import circle_test, initial_turning_test, zigzag_test
+from .maneuvers import circle_test, crash_stop_test, initial_turning_test, zigzag_test
 from .ship import load_ship
 
 
@@ -42,7 +42,8 @@ def second_overshoot_limit_deg(l_over_v_s):
     return 17.5 + 0.75 * l_over_v_s
 
 
-def judge(L_m, speed_m_s, circle=None, initial_turning=None, zigzag_10=None, zigzag_20=None):
+def judge(L_m, speed_m_s, circle=None, initial_turning=None, zigzag_10=None, zigzag_20=None,
+          crash_stop=None):
     """Return the list of Criterion for whichever trial results are given (metrics dicts)."""
     l_over_v = L_m / speed_m_s
     found = []
@@ -64,6 +65,10 @@ def judge(L_m, speed_m_s, circle=None, initial_turning=None, zigzag_10=None, zig
     if zigzag_20 is not None:
         found.append(Criterion("yaw checking: 20/20 first overshoot", zigzag_20["overshoots_deg"][0],
                                25.0, "deg", "20/20 zig-zag"))
+    if crash_stop is not None:
+        found.append(Criterion("stopping: track reach", crash_stop["track_reach_m"] / L_m, 15.0, "L",
+                               "astern command = -approach speed; followed only until u -> 0 "
+                               "(the model's limit)"))
     return found
 
 
@@ -92,8 +97,10 @@ def imo_criteria(ship=None, speed_kn=None, rate_deg_s=2.32):
                       reversals=3)
     z20 = zigzag_test(ship, speed_kn=speed_kn, rudder_deg=20, heading_deg=20, rate_deg_s=rate_deg_s,
                       reversals=2)
+    stop = crash_stop_test(ship, speed_kn=speed_kn, astern_command_kn=-speed_kn)
     speed_m_s = speed_kn * 1852.0 / 3600.0
-    found = judge(ship.L_m, speed_m_s, worse.metrics, initial.metrics, z10.metrics, z20.metrics)
+    found = judge(ship.L_m, speed_m_s, worse.metrics, initial.metrics, z10.metrics, z20.metrics,
+                  stop.metrics)
     results = {"circle_port": port, "circle_starboard": starboard, "initial_turning": initial,
-               "zigzag_10_10": z10, "zigzag_20_20": z20}
+               "zigzag_10_10": z10, "zigzag_20_20": z20, "crash_stop": stop}
     return criteria_table(found), results

@@ -51,16 +51,21 @@ def _mark(t, state):
 
 
 def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, rate_deg_s=None,
-                 sample_s=1.0, rtol=RTOL, atol=ATOL):
+                 start=None, sample_s=1.0, rtol=RTOL, atol=ATOL):
     """Return a TrialResult for a run from straight ahead at speed_kn with a fixed rudder.
 
-    ``rate_deg_s=None`` puts the rudder at ``rudder_deg`` from t = 0 (Exercise 4).
+    ``rate_deg_s=None`` puts the rudder at ``rudder_deg`` from t = 0 (Exercise 4). ``start`` is an
+    optional initial (u, v, r) in m/s and rad/s; by default u = u_c, v = r = 0.
     """
     ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
     command = gear.command_rad(rudder_deg)
     duration = validate.in_range("duration_s", duration_s, 1.0, 36000.0, "s")
+    state0 = _initial_state(u_c)
+    if start is not None:
+        state0[:3] = [validate.positive("start u", start[0]), validate.finite("start v", start[1]),
+                      validate.finite("start r", start[2])]
     trajectory = Trajectory()
-    t, state, _ = run_phase(model, trajectory, 0.0, _initial_state(u_c), duration, u_c, command,
+    t, state, _ = run_phase(model, trajectory, 0.0, state0, duration, u_c, command,
                             gear, rtol=rtol, atol=atol)
     final = {
         "u_m_s": float(state[0]), "v_m_s": float(state[1]), "r_deg_s": math.degrees(state[2]),
@@ -232,3 +237,53 @@ def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=change, rate_deg_s=rate_deg_s)
     return TrialResult("initial_turning", settings, trajectory.frame(1.0), metrics,
                        {"turned": _mark(t, state)}, L_m=ship.L_m)
+
+
+def neutral_rudder(ship=None, speed_kn=15.0):
+    """Return (rudder_deg, u_m_s, v_m_s): the steady straight course (r = 0) at command speed_kn.
+
+    Solves u_dot = v_dot = r_dot = 0 with r = 0 for u, v and the rudder angle that cancels the
+    single-screw asymmetry.
+    """
+    from scipy.optimize import fsolve
+
+    from .abs_model import accelerations
+
+    ship = ship if ship is not None else load_ship()
+    u_c = validate.in_range("speed_kn", speed_kn, 0.5, MAX_SPEED_KN, "kn") * KNOT_M_S
+
+    def residual(x):
+        u, v, delta = x
+        du, dv, dr = accelerations(ship, u, v, 0.0, delta, u_c)
+        return [du / u_c * 100, dv / u_c * 100, dr * ship.L_m / u_c * 100]
+
+    solution, info, ok, message = fsolve(residual, [u_c, 0.0, 0.0], full_output=True, xtol=1e-13)
+    if ok != 1:
+        raise RuntimeError(f"no steady straight course found: {message}")
+    u, v, delta = solution
+    return math.degrees(delta), float(u), float(v)
+
+
+def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL, atol=ATOL):
+    """Return a TrialResult of a crash stop: at t = 0 the command speed jumps to astern_command_kn.
+
+    The run ends when the surge speed falls to the model's validity limit (u -> 0): the ABS model
+    knows no astern motion, so the stop is followed up to that instant and no further. Metrics:
+    ``track_reach_m`` (path length), ``head_reach_m`` (along the approach heading),
+    ``lateral_deviation_m`` and ``time_to_stop_s``.
+    """
+    ship, model, u_c, gear = _setup(ship, speed_kn, None)
+    astern = validate.in_range("astern_command_kn", astern_command_kn, -MAX_SPEED_KN, -0.5, "kn")
+    trajectory = Trajectory()
+    t, state, stopped = run_phase(model, trajectory, 0.0, _initial_state(u_c), 7200.0,
+                                  astern * KNOT_M_S, 0.0, gear, rtol=rtol, atol=atol, end_at_rest=True,
+                                  max_step=0.5)  # short steps: no trial stage may reach u <= 0
+    if not stopped:
+        raise ValueError("the ship did not stop within two hours; use a stronger astern_command_kn")
+    distance = sum(quad(lambda s: math.hypot(*sol(s)[:2]), start, end, epsrel=1e-10)[0]
+                   for start, end, sol in trajectory.pieces)
+    metrics = {"track_reach_m": distance, "head_reach_m": float(state[3]),
+               "lateral_deviation_m": float(state[4]), "time_to_stop_s": float(t)}
+    settings = dict(speed_kn=speed_kn, astern_command_kn=astern)
+    return TrialResult("crash_stop", settings, trajectory.frame(1.0), metrics,
+                       {"stopped": _mark(t, state)}, L_m=ship.L_m)

@@ -16,7 +16,7 @@ from .abs_model import STATE_NAMES, ModelValidityError
 
 # RK45 (Dormand-Prince, as MATLAB's ode45). These tolerances make the trial metrics converge to
 # well under 0.1 % (tests/test_maneuvers.py tightens them tenfold and checks).
-RTOL, ATOL = 1e-7, 1e-9
+RTOL, ATOL = 1e-6, 1e-8
 U_MIN_M_S = 0.01  # below this surge speed the simulation stops: the model needs u > 0
 
 
@@ -96,11 +96,13 @@ def _scipy_event(fn, direction, terminal):
 
 
 def run_phase(model, trajectory, t0, state0, t_end, u_c, command_rad, gear, watch=(), stop=None,
-              rtol=RTOL, atol=ATOL):
+              rtol=RTOL, atol=ATOL, end_at_rest=False, max_step=math.inf):
     """Integrate from (t0, state0) with a constant rudder command until t_end or the stop event.
 
     Appends the dense output to ``trajectory`` and records every ``watch`` crossing; returns
     ``(t, state, stopped)`` at the end, where ``stopped`` says whether ``stop`` ended the phase.
+    If the surge speed falls to U_MIN_M_S the model's validity ends: ModelValidityError, or, with
+    ``end_at_rest=True`` (a crash stop), the phase ends there with ``stopped = True``.
     """
     state = np.array(state0, dtype=float)
     if math.isinf(gear.rate_rad_s):
@@ -117,7 +119,7 @@ def run_phase(model, trajectory, t0, state0, t_end, u_c, command_rad, gear, watc
         if ramping:
             events.append(_scipy_event(lambda _t, y: y[6] - command_rad, 0, True))
         sol = solve_ivp(model.rhs, (t, t_end), state, args=(u_c, rate), events=events,
-                        dense_output=True, rtol=rtol, atol=atol)
+                        dense_output=True, rtol=rtol, atol=atol, max_step=max_step)
         if sol.status == -1:
             raise RuntimeError(f"integration failed at t = {sol.t[-1]:.2f} s: {sol.message}")
         trajectory.pieces.append((t, float(sol.t[-1]), sol.sol))
@@ -125,6 +127,8 @@ def run_phase(model, trajectory, t0, state0, t_end, u_c, command_rad, gear, watc
             trajectory.crossings.setdefault(c.name, []).extend(zip(times, states))
         t, state = float(sol.t[-1]), sol.y[:, -1].copy()
         if len(sol.t_events[len(watch)]):
+            if end_at_rest:
+                return t, state, True
             raise ModelValidityError(
                 f"surge speed fell to {U_MIN_M_S} m/s at t = {t:.1f} s: the ship has stopped, and "
                 f"the ABS model is valid only for u > 0 (no astern motion); the simulation ends here")

@@ -1,0 +1,69 @@
+"""Benchmarks of the model and the trials (`python -m maneuverlib bench`, `make bench`).
+
+Reports medians of repeated wall-clock timings and, in the same run, checks that the timed trials'
+metrics agree with a tight-tolerance run to 0.1 %.
+"""
+import statistics
+import time
+
+import numpy as np
+
+from .abs_model import prepare
+from .maneuvers import circle_test, straight_run, zigzag_test
+from .ship import KNOT_M_S, load_ship
+
+
+def median_time(func, repeats):
+    """Return the median wall time (s) of func() over repeats calls (after one warm-up call)."""
+    func()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def _max_relative_difference(a, b):
+    """Return the largest relative difference between the float metrics of two trials."""
+    worst = 0.0
+    for key, value in a.items():
+        x, y = np.atleast_1d(value), np.atleast_1d(b[key])
+        if x.dtype.kind == "f":
+            worst = max(worst, float(np.max(np.abs(x - y) / np.maximum(np.abs(y), 1e-12))))
+    return worst
+
+
+def run():
+    """Return a dict of benchmark figures (seconds and relative differences)."""
+    ship = load_ship()
+    model = prepare(ship)
+    u_c = 15 * KNOT_M_S
+    state = np.array([0.8 * u_c, 0.4, -0.002, 0.0, 0.0, 0.1, 0.3])
+    n = 20000
+    start = time.perf_counter()
+    for _ in range(n):
+        model.rhs(0.0, state, u_c, 0.0)
+    rhs_s = (time.perf_counter() - start) / n
+    figures = {
+        "rhs_evaluation_us": rhs_s * 1e6,
+        "straight_run_1000s_ms": median_time(lambda: straight_run(ship), 15) * 1e3,
+        "circle_test_ms": median_time(lambda: circle_test(ship), 15) * 1e3,
+        "zigzag_10_10_ms": median_time(lambda: zigzag_test(ship), 15) * 1e3,
+    }
+    figures["circle_vs_tight_rel"] = _max_relative_difference(
+        circle_test(ship).metrics, circle_test(ship, rtol=1e-10, atol=1e-12).metrics)
+    figures["zigzag_vs_tight_rel"] = _max_relative_difference(
+        zigzag_test(ship).metrics, zigzag_test(ship, rtol=1e-10, atol=1e-12).metrics)
+    return figures
+
+
+def main():
+    """Print the benchmark figures; fail (exit 1) if a trial disagrees with its tight run by > 0.1 %."""
+    figures = run()
+    for key, value in figures.items():
+        print(f"{key:<26} {value:10.4g}")
+    ok = figures["circle_vs_tight_rel"] < 1e-3 and figures["zigzag_vs_tight_rel"] < 1e-3
+    print("metrics agree with the tight-tolerance runs to 0.1 %" if ok else
+          "WARNING: metrics differ from the tight-tolerance runs by more than 0.1 %")
+    return 0 if ok else 1

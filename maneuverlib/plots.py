@@ -1,0 +1,104 @@
+"""Plots of the course. Each takes ``ax=None`` (a new figure if None) and returns what it drew.
+
+Tracks put east (y0) on the horizontal axis and north (x0) on the vertical one, with equal aspect.
+Nothing here changes matplotlib's global settings.
+"""
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def _axes(ax, figsize=(7, 6)):
+    """Return ax, or a fresh Axes on a new figure."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=figsize)
+    return ax
+
+
+def hull_outline(x0_m, y0_m, heading_rad, L_m, B_m):
+    """Return (east, north) arrays of a simple waterline outline of the ship at a position."""
+    # Ship axes (x forward, y starboard): a box with a rounded bow, to scale.
+    bow = np.linspace(-math.pi / 2, math.pi / 2, 15)
+    xs = np.concatenate([[-L_m / 2, 0.3 * L_m], 0.3 * L_m + 0.2 * L_m * np.cos(bow),
+                         [0.3 * L_m, -L_m / 2, -L_m / 2]])
+    ys = np.concatenate([[-B_m / 2, -B_m / 2], B_m / 2 * np.sin(bow), [B_m / 2, B_m / 2, -B_m / 2]])
+    c, s = math.cos(heading_rad), math.sin(heading_rad)
+    north = x0_m + xs * c - ys * s
+    east = y0_m + xs * s + ys * c
+    return east, north
+
+
+def track(series, ax=None, L_m=None, B_m=None, outline_every_s=None, label=None, **style):
+    """Plot a trajectory (east horizontal, north vertical, equal aspect); return the Axes.
+
+    With L_m, B_m and outline_every_s the ship's outline is drawn to scale at those intervals.
+    """
+    ax = _axes(ax)
+    line, = ax.plot(series["y0_m"], series["x0_m"], label=label, **style)
+    if outline_every_s and L_m and B_m:
+        times = np.arange(series.index[0], series.index[-1] + 1e-9, outline_every_s)
+        rows = series.iloc[np.searchsorted(series.index, times).clip(0, len(series) - 1)]
+        for _, row in rows.iterrows():
+            east, north = hull_outline(row["x0_m"], row["y0_m"], math.radians(row["heading_deg"]), L_m, B_m)
+            ax.fill(east, north, color=line.get_color(), alpha=0.25, lw=0.8)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("east y0 [m]")
+    ax.set_ylabel("north x0 [m]")
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
+def circle_marks(result, ax):
+    """Mark execute, advance, transfer and tactical diameter of a circle test on a track Axes."""
+    m, marks = result.metrics, result.marks
+    _, xe, ye, he = marks["execute"]
+    _, x90, y90, _ = marks["turned_90"]
+    _, x180, y180, _ = marks["turned_180"]
+    psi = math.radians(he)
+    along = np.array([math.sin(psi), math.cos(psi)])  # (east, north) of the approach heading
+    side = 1.0 if m["turn_side"] == "starboard" else -1.0
+    across = side * np.array([math.cos(psi), -math.sin(psi)])
+    start = np.array([ye, xe])
+    foot90 = start + m["advance_m"] * along
+    ax.plot(*start, "ks", label="rudder execute")
+    ax.annotate("", xy=foot90, xytext=start, arrowprops=dict(arrowstyle="<->", color="C2"))
+    ax.text(*(start + 0.5 * m["advance_m"] * along), f"  advance\n  {m['advance_m']:.0f} m",
+            color="C2", va="center")
+    ax.annotate("", xy=(y90, x90), xytext=foot90, arrowprops=dict(arrowstyle="<->", color="C1"))
+    ax.text(*((foot90 + np.array([y90, x90])) / 2), f"transfer\n{m['transfer_m']:.0f} m",
+            color="C1", ha="center", va="bottom")
+    foot180 = start + m["tactical_diameter_m"] * across
+    ax.annotate("", xy=foot180, xytext=start, arrowprops=dict(arrowstyle="<->", color="C3"))
+    ax.text(*((start + foot180) / 2), f"tactical diameter {m['tactical_diameter_m']:.0f} m",
+            color="C3", ha="center", va="top")
+    ax.plot([y90], [x90], "o", color="C1", label="90° heading change")
+    ax.plot([y180], [x180], "o", color="C3", label="180° heading change")
+    return ax
+
+
+def zigzag(result, axes=None):
+    """Plot heading and rudder against time with reversals and overshoots marked; return the Axes."""
+    ax = _axes(axes, figsize=(10, 4))
+    s = result.series
+    ax.plot(s.index, s["heading_deg"], label="heading change ψ [deg]")
+    ax.plot(s.index, s["rudder_deg"], "--", label="rudder angle δ [deg] (+ = port)")
+    check = result.settings["heading_deg"]
+    for level in (check, -check):
+        ax.axhline(level, color="gray", lw=0.7, ls=":")
+    for t in result.metrics["reversal_times_s"]:
+        ax.axvline(t, color="gray", lw=0.5)
+    for k, overshoot in enumerate(result.metrics["overshoots_deg"], start=1):
+        t, _, _, heading = result.marks[f"extreme_{k}"]
+        ax.plot(t, heading, "v" if heading < 0 else "^", color="C3")
+        ax.annotate(f"overshoot {k}: {overshoot:.1f}°", (t, heading), textcoords="offset points",
+                    xytext=(5, -14 if heading < 0 else 6), fontsize=8, color="C3")
+    t1 = result.metrics["initial_turning_time_s"]
+    ax.annotate(f"initial turning time {t1:.0f} s", (t1, -check), textcoords="offset points",
+                xytext=(8, 12), fontsize=8)
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("angle [deg]")
+    ax.margins(y=0.15)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    return ax
