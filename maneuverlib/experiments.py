@@ -1,0 +1,96 @@
+"""Exercise 5: "turn some derivatives off" - compare variants of a ship in the standard trials.
+
+A variant is a name and the arguments of :func:`maneuverlib.ship.modified` (``scale`` and/or
+``values``). Every variant runs the 35 deg port turning circle and the 10/10 zig-zag.
+"""
+import pandas as pd
+
+from .abs_model import ModelValidityError
+from .maneuvers import circle_test, zigzag_test
+from .ship import DERIVATIVE_NAMES, load_ship, modified
+
+# The key numbers of each trial that a comparison table shows.
+TRIAL_METRICS = ("advance_L", "tactical_diameter_L", "steady_speed_ratio", "overshoot_1_deg",
+                 "overshoot_2_deg")
+
+
+def default_variants(ship):
+    """Return the course's list of (name, modified() kwargs, what it shows) for the comparison."""
+    d = ship.derivatives
+    return [
+        ("default", {}, "the ship as listed in the guide"),
+        ("no propeller-loading terms", {"scale": {"propeller_loading": 0.0}},
+         "the terms with (eta - 1): how the forces change as the ship slows in the turn"),
+        ("no single-screw constants", {"scale": {"single_screw": 0.0}},
+         "Ys, Ysn, Ns, Nsn: the port/starboard asymmetry of a single propeller"),
+        ("Ndn = Nd", {"values": {"Ndn": d.Nd}},
+         "a rudder moment that grows with propeller loading, like the rudder's side force"),
+        ("nonlinear hull terms x 0.5", {"scale": {"nonlinear_hull": 0.5}},
+         "halved cross-flow drag: what limits the yaw rate in a hard turn"),
+        ("no Xvr (surge from sway x yaw)", {"scale": {"Xvr": 0.0}},
+         "Xvr v'r' is the hydrodynamic part of the speed loss in a turn"),
+        ("mass + 10 %", {"scale": {"m_prime": 1.1, "Iz_prime": 1.1}},
+         "a heavier ship (mass and inertia) with the same hull forces"),
+        ("Nr x 1.3 (more yaw damping)", {"scale": {"Nr": 1.3}},
+         "more yaw damping: C becomes less negative, the ship closer to stable"),
+    ]
+
+
+def trial_metrics(ship):
+    """Return the comparison metrics of a ship: 35 deg port circle and 10/10 zig-zag (2 reversals)."""
+    circle = circle_test(ship).metrics
+    zigzag = zigzag_test(ship, reversals=2).metrics
+    L = ship.L_m
+    return {"advance_L": circle["advance_m"] / L, "tactical_diameter_L": circle["tactical_diameter_m"] / L,
+            "steady_speed_ratio": circle["steady_speed_ratio"],
+            "overshoot_1_deg": zigzag["overshoots_deg"][0], "overshoot_2_deg": zigzag["overshoots_deg"][1]}
+
+
+def compare_variants(variants, ship=None, progress=None):
+    """Return a DataFrame: one row per variant with its metrics and percent change from the first.
+
+    A variant whose trial leaves the model's validity gets NaN metrics and the reason in ``note``.
+    ``progress(k, n)`` is called after each variant (for a progress bar).
+    """
+    ship = ship if ship is not None else load_ship()
+    rows = []
+    for k, (name, changes, meaning) in enumerate(variants):
+        row = {"variant": name, "what it shows": meaning, "note": ""}
+        try:
+            row.update(trial_metrics(modified(ship, **changes)))
+        except (ModelValidityError, ValueError, RuntimeError) as error:
+            row.update({key: float("nan") for key in TRIAL_METRICS})
+            row["note"] = str(error).split(";")[0]
+        rows.append(row)
+        if progress:
+            progress(k + 1, len(variants))
+    table = pd.DataFrame(rows).set_index("variant")
+    base = table.iloc[0]
+    for key in TRIAL_METRICS:
+        table[f"{key} change %"] = 100 * (table[key] / base[key] - 1)
+    return table
+
+
+def sensitivity(ship=None, names=DERIVATIVE_NAMES, step=0.1, progress=None):
+    """Return a DataFrame of percent changes of tactical diameter and first 10/10 overshoot when
+    each named derivative is scaled by (1 + step) and (1 - step). Zero-valued derivatives are skipped.
+    """
+    ship = ship if ship is not None else load_ship()
+    base = trial_metrics(ship)
+    active = [n for n in names if getattr(ship.derivatives, n) != 0.0]
+    rows, total = [], 2 * len(active)
+    for k, name in enumerate(active):
+        row = {"derivative": name}
+        for sign, label in ((1, "+"), (-1, "-")):
+            try:
+                m = trial_metrics(modified(ship, scale={name: 1 + sign * step}))
+                row[f"tactical_diameter {label}10 %"] = 100 * (m["tactical_diameter_L"] / base["tactical_diameter_L"] - 1)
+                row[f"overshoot_1 {label}10 %"] = 100 * (m["overshoot_1_deg"] / base["overshoot_1_deg"] - 1)
+            except (ModelValidityError, ValueError, RuntimeError):
+                row[f"tactical_diameter {label}10 %"] = row[f"overshoot_1 {label}10 %"] = float("nan")
+            if progress:
+                progress(2 * k + (2 if sign < 0 else 1), total)
+        rows.append(row)
+    table = pd.DataFrame(rows).set_index("derivative")
+    table["influence"] = table.abs().max(axis=1)
+    return table.sort_values("influence", ascending=False)

@@ -1,0 +1,88 @@
+"""Exercise 5: what a drift angle costs (MODEL.md section 10).
+
+At r = 0, delta = 0 and the same u and u_c (eta = 1), a drift angle beta = atan2(-v, u) means
+v = -u tan(beta). Two measures of the penalty, both relative to the reference resistance
+R = -a_2 (rho/2) L^2 u^2 (MODEL.md section 5):
+
+(a) the change of the body-axis surge force X_H, and
+(b) the drag along the path, -(X_H u + Y_H v) / sqrt(u^2 + v^2): the hull force against the velocity.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq
+
+from . import validate
+from .abs_model import hull_forces
+from .ship import KNOT_M_S, load_ship
+
+
+def reference_resistance(ship, u):
+    """Return the resistance R = -a_2 (rho/2) L^2 u^2 in N (propeller at zero command)."""
+    return -ship.derivatives.a[1] * 0.5 * ship.rho_kg_m3 * ship.L_m**2 * u**2
+
+
+@dataclass(frozen=True)
+class DriftPenalty:
+    """Penalty of a drift angle: forces in N and their ratios to the reference resistance R."""
+
+    beta_deg: float
+    delta_x_n: float
+    path_drag_n: float
+    side_force_n: float
+    resistance_n: float
+
+    @property
+    def delta_x_ratio(self):
+        """(a): change of X_H relative to R (positive: the hull pushes forward)."""
+        return self.delta_x_n / self.resistance_n
+
+    @property
+    def path_drag_ratio(self):
+        """(b): drag along the path relative to R."""
+        return self.path_drag_n / self.resistance_n
+
+
+def drift_penalty(beta_deg, ship=None, speed_kn=15.0):
+    """Return the DriftPenalty at drift angle beta_deg (positive: v < 0, drifting to port)."""
+    ship = ship if ship is not None else load_ship()
+    beta = math.radians(validate.in_range("beta_deg", beta_deg, -60.0, 60.0, "deg"))
+    u = validate.in_range("speed_kn", speed_kn, 0.5, 30.0, "kn") * KNOT_M_S
+    v = -u * math.tan(beta)
+    x0, _, _ = hull_forces(ship, u, 0.0, 0.0, 0.0, u)
+    x, y, _ = hull_forces(ship, u, v, 0.0, 0.0, u)
+    drag = -(x * u + y * v) / math.hypot(u, v)
+    return DriftPenalty(beta_deg=float(beta_deg), delta_x_n=x - x0, path_drag_n=drag, side_force_n=y,
+                        resistance_n=reference_resistance(ship, u))
+
+
+def penalty_table(betas_deg, ship=None, speed_kn=15.0):
+    """Return a DataFrame over drift angles: (a) and (b) in percent of R and in kN, and Y_H in kN."""
+    rows = []
+    for beta in betas_deg:
+        p = drift_penalty(beta, ship, speed_kn)
+        rows.append({"beta_deg": beta, "delta_X_pct_R": 100 * p.delta_x_ratio,
+                     "path_drag_pct_R": 100 * p.path_drag_ratio, "delta_X_kN": p.delta_x_n / 1e3,
+                     "path_drag_kN": p.path_drag_n / 1e3, "side_force_kN": p.side_force_n / 1e3,
+                     "R_kN": p.resistance_n / 1e3})
+    return pd.DataFrame(rows).set_index("beta_deg")
+
+
+def speed_at_drift(beta_deg, ship=None, speed_kn=15.0):
+    """Return the speed (m/s) along the path at which the hull's along-path force is zero.
+
+    The propeller setting stays that of speed_kn; the drift is held by a force square to the path
+    (a beam wind, say), so only the drag along the path has to be balanced by the propeller.
+    """
+    ship = ship if ship is not None else load_ship()
+    beta = math.radians(validate.in_range("beta_deg", beta_deg, -60.0, 60.0, "deg"))
+    u_c = speed_kn * KNOT_M_S
+
+    def along_path_force(speed):
+        u, v = speed * math.cos(beta), -speed * math.sin(beta)
+        x, y, _ = hull_forces(ship, u, v, 0.0, 0.0, u_c)
+        return (x * u + y * v) / speed
+
+    return brentq(along_path_force, 0.2 * u_c, 1.2 * u_c, xtol=1e-10)
