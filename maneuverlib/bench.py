@@ -34,6 +34,31 @@ def _max_relative_difference(a, b):
     return worst
 
 
+def widget_update_ms(repeats=7):
+    """Return the median time (ms) of one explorer update including rendering its figure to PNG,
+    which is what the browser receives after a slider change."""
+    import contextlib
+    import io
+
+    from . import widgets
+
+    figures = {}
+    for name, cls, control, values in [("circle_explorer_update_ms", widgets.CircleExplorer, "rudder_deg", (34, 35)),
+                                        ("zigzag_explorer_update_ms", widgets.ZigzagExplorer, "rudder_deg", (11, 10)),
+                                        ("variant_explorer_update_ms", widgets.VariantExplorer, "Nv_scale", (1.1, 1.0))]:
+        explorer = cls()
+        slider = explorer.controls[control]
+        toggle = iter(values * repeats)
+
+        def once():
+            with contextlib.redirect_stdout(io.StringIO()):  # outside a kernel display() prints
+                slider.value = next(toggle)  # observe() runs the update
+            explorer.figure.savefig(io.BytesIO(), format="png", dpi=80)
+
+        figures[name] = median_time(once, repeats) * 1e3
+    return figures
+
+
 def run():
     """Return a dict of benchmark figures (seconds and relative differences)."""
     ship = load_ship()
@@ -51,6 +76,7 @@ def run():
         "circle_test_ms": median_time(lambda: circle_test(ship), 15) * 1e3,
         "zigzag_10_10_ms": median_time(lambda: zigzag_test(ship), 15) * 1e3,
     }
+    figures.update(widget_update_ms())
     figures["circle_vs_tight_rel"] = _max_relative_difference(
         circle_test(ship).metrics, circle_test(ship, rtol=1e-10, atol=1e-12).metrics)
     figures["zigzag_vs_tight_rel"] = _max_relative_difference(
