@@ -46,7 +46,8 @@ def widget_update_ms(repeats=7):
     for name, cls, control, values in [("circle_explorer_update_ms", widgets.CircleExplorer, "rudder_deg", (34, 35)),
                                         ("zigzag_explorer_update_ms", widgets.ZigzagExplorer, "rudder_deg", (11, 10)),
                                         ("variant_explorer_update_ms", widgets.VariantExplorer, "Nv_scale", (1.1, 1.0))]:
-        explorer = cls()
+        with contextlib.redirect_stdout(io.StringIO()):
+            explorer = cls()
         slider = explorer.controls[control]
         toggle = iter(values * repeats)
 
