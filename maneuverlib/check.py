@@ -42,10 +42,9 @@ def _compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, de
     """Run student and reference at cases; recognise a mistake; print and return a Verdict."""
     try:
         got = _evaluate(student, cases)
-    except NotImplementedError:
-        verdict = Verdict(False, f"{name}: not written yet - fill in the cell marked 'YOUR CODE'.")
-        print("✗ " + verdict.message)
-        return verdict
+    except NotImplementedError as error:
+        # Stop the notebook here, with the placeholder's own instructions.
+        raise NotImplementedError(f"{name} is not written yet: {error}") from None
     except Exception as error:  # a student's bug: report it readably
         verdict = Verdict(False, f"{name}: calling your function raised "
                                  f"{type(error).__name__}: {error}")
@@ -216,3 +215,89 @@ def abs_eom(student, ship=None):
 
     return _compare("abs_eom", student, reference, _abs_cases(ship), mistakes, rtol=1e-8, atol=1e-14,
                     describe=lambda c: f"u, v, r = {np.round(c[1], 5).tolist()}, delta = {c[4]:.3f} rad")
+
+
+def stability_index(student):
+    """Check a student's stability_index(d, m_prime) -> C = Yv Nr - Nv (Yr - m')."""
+    from .ship import load_ship, modified
+    ship = load_ship()
+    ships = [ship, modified(ship, scale={"Nv": 0.5}), modified(ship, scale={"Yr": 2.0, "Nr": 1.5}),
+             modified(ship, scale={"m_prime": 1.3, "Yv": 0.8})]
+    cases = [(s.derivatives, s.m_prime) for s in ships]
+
+    def reference(d, m):
+        return d.Yv * d.Nr - d.Nv * (d.Yr - m)
+
+    mistakes = [
+        ("the mass enters with the wrong sign: the sway-yaw coupling term is (Yr - m'), not (Yr + m')",
+         lambda d, m: d.Yv * d.Nr - d.Nv * (d.Yr + m)),
+        ("the mass m' is missing from the coupling term (Yr - m')", lambda d, m: d.Yv * d.Nr - d.Nv * d.Yr),
+        ("the overall sign is flipped: C = Yv Nr - Nv (Yr - m')", lambda d, m: -(d.Yv * d.Nr - d.Nv * (d.Yr - m))),
+        ("the derivatives are paired wrongly: C = Yv Nr - Nv (Yr - m'), not Yv Nv - Nr (Yr - m')",
+         lambda d, m: d.Yv * d.Nv - d.Nr * (d.Yr - m)),
+    ]
+    return _compare("stability_index", student, reference, cases, mistakes, rtol=1e-12, atol=0.0,
+                    describe=lambda c: f"m' = {c[1]}, Yv = {c[0].Yv}, Nv = {c[0].Nv}")
+
+
+def path_drag(student):
+    """Check a student's path_drag(X, Y, u, v) -> the hull force component against the velocity."""
+    cases = [(-1.0e5, 2.0e6, 7.0, -1.8), (3.0e5, -4.0e6, 6.0, 1.5), (0.0, 1.0e6, 5.0, -0.5), (-2.0e5, 0.0, 8.0, 0.0)]
+
+    def reference(X, Y, u, v):
+        return -(X * u + Y * v) / math.hypot(u, v)
+
+    mistakes = [
+        ("the sign is flipped: the drag is the force *against* the velocity, -(X u + Y v)/V",
+         lambda X, Y, u, v: (X * u + Y * v) / math.hypot(u, v)),
+        ("the side force's part Y v is missing: at a drift angle Y has a component along the path",
+         lambda X, Y, u, v: -(X * u) / math.hypot(u, v)),
+        ("the projection is not divided by the speed V = sqrt(u^2 + v^2)", lambda X, Y, u, v: -(X * u + Y * v)),
+        ("the projection is divided by u instead of the speed V = sqrt(u^2 + v^2)",
+         lambda X, Y, u, v: -(X * u + Y * v) / u),
+    ]
+    return _compare("path_drag", student, reference, cases, mistakes,
+                    describe=lambda c: f"X, Y, u, v = {c}")
+
+
+def advance_and_transfer(student):
+    """Check a student's advance_and_transfer(x_e, y_e, psi_e, x_90, y_90) -> (advance, transfer)."""
+    cases = [(0.0, 0.0, 0.0, 1000.0, -430.0), (100.0, 50.0, math.radians(30), 1200.0, 300.0),
+             (-500.0, 200.0, math.radians(-100), -400.0, -900.0), (10.0, 0.0, math.radians(180), -990.0, 420.0)]
+
+    def reference(x_e, y_e, psi_e, x_90, y_90):
+        dx, dy = x_90 - x_e, y_90 - y_e
+        return dx * math.cos(psi_e) + dy * math.sin(psi_e), abs(-dx * math.sin(psi_e) + dy * math.cos(psi_e))
+
+    def unrotated(x_e, y_e, psi_e, x_90, y_90):
+        return x_90 - x_e, abs(y_90 - y_e)
+
+    def from_origin(x_e, y_e, psi_e, x_90, y_90):
+        return reference(0.0, 0.0, psi_e, x_90, y_90)
+
+    def swapped(x_e, y_e, psi_e, x_90, y_90):
+        dx, dy = x_90 - x_e, y_90 - y_e
+        return dx * math.sin(psi_e) + dy * math.cos(psi_e), abs(-dx * math.cos(psi_e) + dy * math.sin(psi_e))
+
+    mistakes = [
+        ("the distances are not rotated into the approach heading: project on (cos psi_e, sin psi_e)", unrotated),
+        ("the distances are measured from the origin, not from the position at rudder execute", from_origin),
+        ("cos and sin are swapped: the heading is measured from north (x0) towards east (y0)", swapped),
+    ]
+    return _compare("advance_and_transfer", student, reference, cases, mistakes,
+                    describe=lambda c: f"execute at ({c[0]}, {c[1]}), heading {math.degrees(c[2]):.0f} deg")
+
+
+def first_overshoot_limit(student):
+    """Check a student's first_overshoot_limit(l_over_v_s) -> the IMO 10/10 first-overshoot limit (deg)."""
+    from .criteria import first_overshoot_limit_deg
+    cases = [(4.0,), (9.99,), (10.0,), (18.0,), (29.9,), (30.0,), (45.3,)]
+    mistakes = [
+        ("below L/V = 10 s the limit is a constant 10 deg", lambda x: 5 + 0.5 * x if x < 30 else 20.0),
+        ("from L/V = 30 s on the limit is a constant 20 deg", lambda x: 10.0 if x < 10 else 5 + 0.5 * x),
+        ("that is the second-overshoot formula: the first is 5 + 0.5 L/V",
+         lambda x: 25.0 if x < 10 else 40.0 if x >= 30 else 17.5 + 0.75 * x),
+        ("the middle range is 5 + 0.5 L/V deg", lambda x: 10.0 if x < 10 else 20.0 if x >= 30 else 0.5 * x),
+    ]
+    return _compare("first_overshoot_limit", student, first_overshoot_limit_deg, cases, mistakes,
+                    describe=lambda c: f"L/V = {c[0]} s")
