@@ -111,6 +111,11 @@ def cmd_student(args):
         print(path)
 
 
+def cmd_report(args):
+    from .report import build_report
+    print(build_report(args.out))
+
+
 def build_parser():
     """Return the argument parser with every subcommand."""
     parser = _Parser(prog="python -m maneuverlib",
@@ -159,6 +164,9 @@ def build_parser():
     p = sub.add_parser("student", help="write the student edition of the notebooks")
     p.add_argument("--out", default="build/student", help="output folder (default build/student)")
     p.set_defaults(func=cmd_student)
+    p = sub.add_parser("report", help="run the M3 report notebook and export it to HTML without code")
+    p.add_argument("--out", default="build/report", help="output folder (default build/report)")
+    p.set_defaults(func=cmd_report)
     return parser
 
 

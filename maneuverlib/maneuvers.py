@@ -13,6 +13,7 @@ from scipy.integrate import quad
 
 from . import validate
 from .abs_model import prepare
+from .metrics import overshoot_angles, turning_geometry
 from .rudder import DEFAULT_RATE_DEG_S, SteeringGear
 from .ship import KNOT_M_S, load_ship
 from .simulate import ATOL, RTOL, Crossing, Trajectory, run_phase
@@ -107,22 +108,18 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
              for angle in (10, 90, 180, 360)]
     t, state, _ = run_phase(model, trajectory, t, state, duration, u_c, command, gear,
                             watch=watch, rtol=rtol, atol=atol)
-    metrics, marks = {}, {"execute": _mark(execute, trajectory.state_at(execute))}
-    along, across = math.cos(psi_e), math.sin(psi_e)
+    marks = {"execute": _mark(execute, trajectory.state_at(execute))}
+    hits = {}
     for angle in (90, 180):
         hit = trajectory.first(f"turned_{angle}")
         if hit is None:
             raise ValueError(f"the heading did not change by {angle} deg within duration_s = "
                              f"{duration:g} s; increase duration_s")
-        th, sh = hit
-        dx, dy = sh[3] - x_e, sh[4] - y_e
-        metrics[f"time_to_{angle}_s"] = float(th - execute)
-        marks[f"turned_{angle}"] = _mark(th, sh)
-        if angle == 90:
-            metrics["advance_m"] = float(dx * along + dy * across)
-            metrics["transfer_m"] = float(turn * (-dx * across + dy * along))
-        else:
-            metrics["tactical_diameter_m"] = float(turn * (-dx * across + dy * along))
+        hits[angle] = hit
+        marks[f"turned_{angle}"] = _mark(*hit)
+    (t90, s90), (t180, s180) = hits[90], hits[180]
+    metrics = turning_geometry(x_e, y_e, psi_e, s90[3], s90[4], s180[3], s180[4], turn)
+    metrics.update(time_to_90_s=t90 - execute, time_to_180_s=t180 - execute)
     u, v, r = state[0], state[1], state[2]
     speed = math.hypot(u, v)
     metrics.update(
@@ -200,7 +197,7 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
             reversal_times.append(t)
             marks[f"reversal_{k + 1}"] = _mark(t, state)
             command, side = -command, -side
-    overshoots = [abs(math.degrees(sh[5] - psi0)) - math.degrees(check) for _, sh in extremes]
+    overshoots = overshoot_angles([sh[5] for _, sh in extremes], psi0, check)
     check_times = [te - tr for (te, _), tr in zip(extremes, reversal_times)]
     metrics = {
         "overshoots_deg": [float(x) for x in overshoots],

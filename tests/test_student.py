@@ -9,7 +9,7 @@ from nbclient.exceptions import CellExecutionError
 from maneuverlib.student import BEGIN, END, build_student_edition, strip_solutions
 
 ROOT = Path(__file__).resolve().parent.parent
-NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9]*.ipynb"))  # the exercises (M1-M3 have none)
 
 
 def solution_lines(nb):
@@ -34,7 +34,7 @@ def edition(tmp_path_factory):
 
 
 def test_every_course_notebook_has_a_student_edition(edition):
-    assert sorted(edition) == [p.name for p in NOTEBOOKS if p.name[:2].isdigit()]
+    assert sorted(edition) == [p.name for p in NOTEBOOKS]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
