@@ -138,6 +138,14 @@ def _sampled(solution, t_end, names, points=400):
     return frame
 
 
+def _ball(case, mass_kg, diameter_m, drag_coefficient):
+    """Return validated (mass, diameter, Cd): the given values, or the case's where None."""
+    pick = (lambda given, default: default if given is None else given)
+    return (validate.positive("mass_kg", pick(mass_kg, case.mass_kg)),
+            validate.positive("diameter_m", pick(diameter_m, case.diameter_m)),
+            validate.positive("drag_coefficient", pick(drag_coefficient, case.drag_coefficient)))
+
+
 def drop(mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None, air=None,
          cd_of_reynolds=None):
     """Return a DropResult for a ball released at rest; defaults are Exercise 1's table-tennis ball.
@@ -146,10 +154,7 @@ def drop(mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None, ai
     """
     default_air, case, _ = load_ball_cases()
     air = air or default_air
-    m = validate.positive("mass_kg", case.mass_kg if mass_kg is None else mass_kg)
-    d = validate.positive("diameter_m", case.diameter_m if diameter_m is None else diameter_m)
-    cd = validate.positive("drag_coefficient",
-                           case.drag_coefficient if drag_coefficient is None else drag_coefficient)
+    m, d, cd = _ball(case, mass_kg, diameter_m, drag_coefficient)
     z0 = validate.positive("height_m", case.height_m if height_m is None else height_m)
     rho = validate.positive("air density", air.density_kg_m3)
     g, nu, area = air.g_m_s2, air.kinematic_viscosity_m2_s, math.pi * d**2 / 4
@@ -177,10 +182,7 @@ def throw(drag=True, mass_kg=None, diameter_m=None, drag_coefficient=None, heigh
     """Return a ThrowResult for a ball thrown from height_m; defaults are Exercise 2's ball."""
     default_air, _, case = load_ball_cases()
     air = air or default_air
-    m = validate.positive("mass_kg", case.mass_kg if mass_kg is None else mass_kg)
-    d = validate.positive("diameter_m", case.diameter_m if diameter_m is None else diameter_m)
-    cd = validate.positive("drag_coefficient",
-                           case.drag_coefficient if drag_coefficient is None else drag_coefficient)
+    m, d, cd = _ball(case, mass_kg, diameter_m, drag_coefficient)
     z0 = validate.finite("height_m", case.height_m if height_m is None else height_m)
     if z0 < 0:
         raise ValueError(f"height_m must be >= 0, got {height_m!r}")
