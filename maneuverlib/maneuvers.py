@@ -157,7 +157,8 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     if command <= 0:
         raise ValueError(f"rudder_deg must be > 0 for a zig-zag (first rudder to port), "
                          f"at most {gear.max_rudder_deg:g} deg, got {rudder_deg!r}")
-    check = math.radians(validate.in_range("heading_deg", heading_deg, 1.0, 90.0, "deg"))
+    heading_deg = validate.in_range("heading_deg", heading_deg, 1.0, 90.0, "deg")
+    check = math.radians(heading_deg)
     reversals = int(validate.in_range("reversals", reversals, 1, 20))
     trajectory = Trajectory()
     state = _initial_state(u_c)
@@ -167,33 +168,27 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     yaw_extreme = Crossing("yaw_extreme", lambda _t, y: y[2], 0)
     t_limit = 20000.0
     for k in range(reversals + 1):
-        if k < reversals:
-            target = psi0 + side * check
-            stop = Crossing("reversal", (lambda tgt: (lambda _t, y: y[5] - tgt))(target), int(side))
-        else:
-            stop = None
-        watch = [yaw_extreme] if k > 0 else []
+        last = k == reversals
+        if last:  # after the last reversal, run just to the heading's extreme
+            stop = Crossing("last_extreme", lambda _t, y: y[2], int(side))
+        else:     # the next reversal: the heading has changed by heading_deg to this side
+            stop = Crossing("reversal", _heading_change(psi0, side, heading_deg), int(side))
         trajectory.crossings.pop("yaw_extreme", None)
-        t_phase_start = t
-        if stop is None:
-            # After the last reversal, run just to the heading's extreme.
-            stop = Crossing("last_extreme", lambda _t, y, s=side: y[2], int(side))
         t, state, stopped = run_phase(model, trajectory, t, state, t_limit, u_c, command, gear,
-                                      watch=watch, stop=stop, rtol=rtol, atol=atol)
+                                      watch=[yaw_extreme] if k > 0 else [], stop=stop,
+                                      rtol=rtol, atol=atol)
         if not stopped:
             raise ValueError("the zig-zag did not reach its check heading; the rudder is too small "
                              "to turn this ship against its instability")
         if k > 0:
             # The yaw rate passes zero once between two reversals: that is the heading's extreme.
             hits = trajectory.crossings.get("yaw_extreme", [])
-            hit = next(((th, sh) for th, sh in hits if th > t_phase_start), None)
-            if hit is None and stop.name == "last_extreme":
-                hit = (t, state)
+            hit = hits[0] if hits else ((t, state) if last else None)
             if hit is None:
                 raise RuntimeError("no heading extreme found between two reversals")
             extremes.append(hit)
             marks[f"extreme_{k}"] = _mark(*hit)
-        if k < reversals:
+        if not last:
             reversal_times.append(t)
             marks[f"reversal_{k + 1}"] = _mark(t, state)
             command, side = -command, -side

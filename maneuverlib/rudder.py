@@ -35,7 +35,3 @@ class SteeringGear:
         limit = self.max_rudder_deg
         return math.radians(validate.in_range(name, rudder_deg, -limit, limit, "deg"))
 
-
-def time_to_reach(delta_rad, command_rad, gear):
-    """Return the time (s) the gear needs to move from delta_rad to command_rad."""
-    return abs(command_rad - delta_rad) / gear.rate_rad_s
