@@ -36,9 +36,12 @@ def default_variants(ship):
     ]
 
 
-def trial_metrics(ship):
-    """Return the comparison metrics of a ship: 35 deg port circle and 10/10 zig-zag (2 reversals)."""
-    circle = circle_test(ship).metrics
+def trial_metrics(ship, circle=None):
+    """Return the comparison metrics of a ship: 35 deg port circle and 10/10 zig-zag (2 reversals).
+
+    ``circle`` is the ship's default circle_test result, if it has been run already.
+    """
+    circle = (circle if circle is not None else circle_test(ship)).metrics
     zigzag = zigzag_test(ship, reversals=2).metrics
     L = ship.L_m
     return {"advance_L": circle["advance_m"] / L, "tactical_diameter_L": circle["tactical_diameter_m"] / L,

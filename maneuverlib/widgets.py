@@ -215,7 +215,8 @@ class VariantExplorer(Explorer):
 
     def __init__(self, ship=None):
         ship = ship if ship is not None else load_ship()
-        self._default = experiments.trial_metrics(ship)
+        self._default_circle = circle_test(ship, sample_s=2.0)
+        self._default = experiments.trial_metrics(ship, circle=self._default_circle)
         controls = {f"off_{group}": widgets.Checkbox(value=False, description=f"{group} off")
                     for group in DERIVATIVE_GROUPS if group != "added_mass"}
         controls["Nv_scale"] = _slider("scale Nv", 1.0, 0.5, 1.5, 0.05, "-")
@@ -227,10 +228,10 @@ class VariantExplorer(Explorer):
         scale = {key[4:]: 0.0 for key, on in switches.items() if on}
         scale.update(Nv=Nv_scale, Nr=Nr_scale, m_prime=mass_scale, Iz_prime=mass_scale)
         variant = modified(self.ship, scale=scale)
-        metrics = experiments.trial_metrics(variant)
         circle = circle_test(variant, sample_s=2.0)
+        metrics = experiments.trial_metrics(variant, circle=circle)
         ax1, ax2 = figure.subplots(1, 2)
-        plots.track(circle_test(self.ship, sample_s=2.0).series, ax=ax1, label="default", color="gray")
+        plots.track(self._default_circle.series, ax=ax1, label="default", color="gray")
         plots.track(circle.series, ax=ax1, label="variant")
         ax1.legend(fontsize=7)
         ax1.set_title("35° port circle")
