@@ -36,31 +36,36 @@ def default_variants(ship):
     ]
 
 
-def trial_metrics(ship, circle=None):
+def trial_metrics(ship, circle=None, zigzag=None):
     """Return the comparison metrics of a ship: 35 deg port circle and 10/10 zig-zag (2 reversals).
 
-    ``circle`` is the ship's default circle_test result, if it has been run already.
+    ``circle`` and ``zigzag`` are those trials' results for the ship, if they have been run already.
     """
     circle = (circle if circle is not None else circle_test(ship)).metrics
-    zigzag = zigzag_test(ship, reversals=2).metrics
+    zigzag = (zigzag if zigzag is not None else zigzag_test(ship, reversals=2)).metrics
     L = ship.L_m
     return {"advance_L": circle["advance_m"] / L, "tactical_diameter_L": circle["tactical_diameter_m"] / L,
             "steady_speed_ratio": circle["steady_speed_ratio"],
             "overshoot_1_deg": zigzag["overshoots_deg"][0], "overshoot_2_deg": zigzag["overshoots_deg"][1]}
 
 
-def compare_variants(variants, ship=None, progress=None):
+def compare_variants(variants, ship=None, progress=None, trials=None):
     """Return a DataFrame: one row per variant with its metrics and percent change from the first.
 
     A variant whose trial leaves the model's validity gets NaN metrics and the reason in ``note``.
-    ``progress(k, n)`` is called after each variant (for a progress bar).
+    ``progress(k, n)`` is called after each variant (for a progress bar). If ``trials`` is a dict,
+    it receives name -> (circle result, zig-zag result) of every variant that ran (for plots).
     """
     ship = ship if ship is not None else load_ship()
     rows = []
     for k, (name, changes, meaning) in enumerate(variants):
         row = {"variant": name, "what it shows": meaning, "note": ""}
         try:
-            row.update(trial_metrics(modified(ship, **changes)))
+            variant = modified(ship, **changes)
+            circle, zigzag = circle_test(variant), zigzag_test(variant, reversals=2)
+            row.update(trial_metrics(variant, circle, zigzag))
+            if trials is not None:
+                trials[name] = (circle, zigzag)
         except (ModelValidityError, ValueError, RuntimeError) as error:
             row.update({key: float("nan") for key in TRIAL_METRICS})
             row["note"] = str(error).split(";")[0]
