@@ -2,16 +2,31 @@
 
 From a falling ball (Exercises 1-2) to the nonlinear ABS model of a VLCC and the IMO trials.
 Units: SI and radians inside; names at the boundary carry the unit (``speed_kn``, ``rudder_deg``).
-Positive rudder turns the ship to port.
+Positive rudder turns the ship to port. The physics is described in docs/model.md.
+
+Subpackages: ``maneuverlib.teach`` (self-checks, explorers) and ``maneuverlib.course`` (student
+edition, report, synthetic records).
 """
-from .abs_model import ModelValidityError, hull_forces, hull_forces_prime, prepare
+from .abs_model import ModelValidityError, accelerations, hull_forces, hull_forces_prime, prepare
 from .balls import drop, throw
-from .criteria import imo_criteria
-from .maneuvers import circle_test, initial_turning_test, straight_run, zigzag_test
-from .ship import load_ship, modified
+from .criteria import imo_criteria, judge
+from .datafiles import data_path
+from .maneuvers import (
+                        TrialResult,
+                        circle_test,
+                        crash_stop_test,
+                        initial_turning_test,
+                        neutral_rudder,
+                        straight_run,
+                        zigzag_test,
+)
+from .ship import default_ship, load_ship, modified
+from .units import DEFAULT_RUDDER_RATE_DEG_S, KNOT_M_S, MAX_RUDDER_DEG, knots_to_m_s, m_s_to_knots
 
 __all__ = [
-    "ModelValidityError", "circle_test", "drop", "hull_forces", "hull_forces_prime", "imo_criteria",
-    "initial_turning_test", "load_ship", "modified", "prepare", "straight_run", "throw",
-    "zigzag_test",
+    "DEFAULT_RUDDER_RATE_DEG_S", "KNOT_M_S", "MAX_RUDDER_DEG", "ModelValidityError", "TrialResult",
+    "accelerations", "circle_test", "crash_stop_test", "data_path", "default_ship", "drop",
+    "hull_forces", "hull_forces_prime", "imo_criteria", "initial_turning_test", "judge",
+    "knots_to_m_s", "load_ship", "m_s_to_knots", "modified", "neutral_rudder", "prepare",
+    "straight_run", "throw", "zigzag_test",
 ]

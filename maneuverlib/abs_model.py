@@ -1,4 +1,4 @@
-"""The nonlinear ABS maneuvering model (MODEL.md sections 3-5): hull forces and equations of motion.
+"""The nonlinear ABS maneuvering model (docs/model.md §3-5): hull forces and equations of motion.
 
 State vector (SI, radians): ``[u, v, r, x0, y0, psi, delta]`` - surge and sway speed (m/s), yaw
 rate (rad/s), north and east position (m), heading (rad, clockwise from north) and rudder angle
@@ -18,7 +18,7 @@ class ModelValidityError(ValueError):
 
 
 def coefficient_set(eta):
-    """Return the index 0-3 of the thrust-resistance set for eta = u_c/u (MODEL.md section 5)."""
+    """Return the index 0-3 of the thrust-resistance set for eta = u_c/u (docs/model.md §5)."""
     if eta >= 2.0:
         return 0
     if eta >= 0.0:
@@ -35,7 +35,7 @@ def thrust_minus_resistance_prime(d, eta):
 
 
 def hull_forces_prime(d, vp, rp, delta, eta):
-    """Return (X', Y', N'), the nondimensional hull forces of MODEL.md section 5.
+    """Return (X', Y', N'), the nondimensional hull forces of docs/model.md §5.
 
     ``d`` is a :class:`~maneuverlib.ship.Derivatives`; ``vp = v/u``, ``rp = r L/u``, ``delta`` in
     rad, ``eta = u_c/u``. Terms named with ``n`` carry ``e = eta - 1`` (``nn``: ``e^2``).
@@ -54,22 +54,32 @@ def hull_forces_prime(d, vp, rp, delta, eta):
     return x, y, n
 
 
+def force_scale(ship, u):
+    """Return (rho/2) L^2 u^2 in N: a prime force times this is a force; a moment takes one more L."""
+    return 0.5 * ship.rho_kg_m3 * ship.L_m * ship.L_m * u * u
+
+
+def _hull_forces_si(d, L, scale_per_u2, u, v, r, delta, u_c):
+    """Return the dimensional hull forces (N, N, N m) at a state with u > 0 (no validity check);
+    ``scale_per_u2`` is force_scale(ship, 1.0), so that the scaling is written only there."""
+    xp, yp, np_ = hull_forces_prime(d, v / u, r * L / u, delta, u_c / u)
+    q = scale_per_u2 * u * u
+    return xp * q, yp * q, np_ * q * L
+
+
 def hull_forces(ship, u, v, r, delta, u_c):
     """Return the dimensional hull forces (X_H in N, Y_H in N, N_H in N m) at one state."""
     if not u > 0:
         raise ModelValidityError(f"surge speed u = {u!r} m/s is outside the model's validity "
                                  f"(the ABS model needs u > 0)")
-    L = ship.L_m
-    xp, yp, np_ = hull_forces_prime(ship.derivatives, v / u, r * L / u, delta, u_c / u)
-    q = 0.5 * ship.rho_kg_m3 * L * L * u * u
-    return xp * q, yp * q, np_ * q * L
+    return _hull_forces_si(ship.derivatives, ship.L_m, force_scale(ship, 1.0), u, v, r, delta, u_c)
 
 
 def mass_matrix(ship):
     """Return the 3x3 mass matrix (kg, kg m, kg m^2) multiplying [u_dot, v_dot, r_dot]."""
     d, k, L = ship.derivatives, 0.5 * ship.rho_kg_m3, ship.L_m
-    m = k * L**3 * ship.m_prime
-    iz = k * L**5 * ship.Iz_prime
+    m = ship.mass_kg
+    iz = ship.Iz_kg_m2
     return np.array([
         [m - k * L**3 * d.Xup, 0.0, 0.0],
         [0.0, m - k * L**3 * d.Yvp, -k * L**4 * d.Yrp],
@@ -83,6 +93,8 @@ class Model:
 
     ship: object
     inverse_mass: tuple  # row-major 3x3, as plain floats for a fast right-hand side
+    mass_kg: float
+    scale_per_u2: float  # force_scale(ship, 1.0)
 
     def rhs(self, t, state, u_c, delta_rate):
         """Return d(state)/dt for solve_ivp; delta_rate (rad/s) is the steering gear's current rate."""
@@ -91,14 +103,10 @@ class Model:
         if not u > 0:
             raise ModelValidityError(f"surge speed u = {u:.4g} m/s at t = {t:.1f} s is outside "
                                      f"the model's validity (the ABS model needs u > 0)")
-        ship = self.ship
-        L = ship.L_m
-        xp, yp, np_ = hull_forces_prime(ship.derivatives, v / u, r * L / u, delta, u_c / u)
-        q = 0.5 * ship.rho_kg_m3 * L * L * u * u
-        mass = ship.mass_kg
-        fx = xp * q + mass * v * r
-        fy = yp * q - mass * u * r
-        fn = np_ * q * L
+        ship, mass = self.ship, self.mass_kg
+        x_h, y_h, n_h = _hull_forces_si(ship.derivatives, ship.L_m, self.scale_per_u2, u, v, r, delta, u_c)
+        # The rigid-body terms of docs/model.md §4: m v r in surge, -m u r in sway (x_G = 0).
+        fx, fy, fn = x_h + mass * v * r, y_h - mass * u * r, n_h
         i = self.inverse_mass
         cos_psi, sin_psi = math.cos(psi), math.sin(psi)
         return np.array([
@@ -115,7 +123,8 @@ class Model:
 def prepare(ship):
     """Return a Model for ship, with its mass matrix inverted once."""
     inverse = np.linalg.inv(mass_matrix(ship))
-    return Model(ship=ship, inverse_mass=tuple(float(x) for x in inverse.ravel()))
+    return Model(ship=ship, inverse_mass=tuple(float(x) for x in inverse.ravel()), mass_kg=ship.mass_kg,
+                 scale_per_u2=force_scale(ship, 1.0))
 
 
 def accelerations(ship, u, v, r, delta, u_c):

@@ -1,7 +1,7 @@
 """Exercises 1-2: a ball moving through air with quadratic drag.
 
 The drag force is ``F_d = 1/2 rho A Cd |V| V`` against the velocity, with ``A = pi d^2 / 4``
-(MODEL.md section 1). States are plain numpy arrays: ``[z, w]`` for the vertical drop (z up) and
+(docs/model.md §1). States are plain numpy arrays: ``[z, w]`` for the vertical drop (z up) and
 ``[x, z, u, w]`` for the thrown ball. Everything is SI; names carry the unit at the boundary.
 """
 import math
@@ -140,7 +140,9 @@ def _sampled(solution, t_end, names, points=400):
 
 def _ball(case, mass_kg, diameter_m, drag_coefficient):
     """Return validated (mass, diameter, Cd): the given values, or the case's where None."""
-    pick = (lambda given, default: default if given is None else given)
+    def pick(given, default):
+        return default if given is None else given
+
     return (validate.positive("mass_kg", pick(mass_kg, case.mass_kg)),
             validate.positive("diameter_m", pick(diameter_m, case.diameter_m)),
             validate.positive("drag_coefficient", pick(drag_coefficient, case.drag_coefficient)))

@@ -6,7 +6,7 @@ import sys
 
 import pandas as pd
 
-from .abs_model import ModelValidityError
+from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, rudder_range_text
 
 
 class _Parser(argparse.ArgumentParser):
@@ -77,7 +77,7 @@ def cmd_circle(args):
     from .maneuvers import circle_test
     result = circle_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
                          execute_s=args.execute_s, rate_deg_s=_rate(args), duration_s=args.duration_s)
-    _print(result.metrics, args.json, "Turning circle (Exercise 6)")
+    _print({**result.metrics, "turn_side": result.turn_side}, args.json, "Turning circle (Exercise 6)")
 
 
 def cmd_zigzag(args):
@@ -89,7 +89,7 @@ def cmd_zigzag(args):
 
 def cmd_criteria(args):
     from .criteria import imo_criteria
-    table, _ = imo_criteria(_ship(args))
+    table = imo_criteria(_ship(args)).table
     if args.json:
         rows = table.reset_index().to_dict(orient="records")
         print(json.dumps(rows, indent=2))
@@ -98,21 +98,15 @@ def cmd_criteria(args):
             print(table.round(3).to_string())
 
 
-def cmd_bench(args):
-    from .bench import main as bench_main
-    if bench_main() != 0:
-        raise ValueError("benchmark metrics disagree with the tight-tolerance runs")
-
-
 def cmd_student(args):
-    from .student import build_student_edition
+    from .course.student import build_student_edition
     written = build_student_edition(args.out)
     for path in written:
         print(path)
 
 
 def cmd_report(args):
-    from .report import build_report
+    from .course.report import build_report
     print(build_report(args.out))
 
 
@@ -138,19 +132,20 @@ def build_parser():
     def ship_options(p, rudder_default):
         p.add_argument("--speed-kn", type=_finite_float, default=15.0, help="command speed in knots")
         p.add_argument("--rudder-deg", type=_finite_float, default=rudder_default,
-                       help="rudder angle in deg, -35 to 35 (positive to port)")
+                       help=f"rudder angle in deg, {rudder_range_text()} (positive to port)")
         p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
 
     def rate_options(p):
         g = p.add_mutually_exclusive_group()
-        g.add_argument("--rate-deg-s", type=_finite_float, default=2.32, help="rudder rate, deg/s")
+        g.add_argument("--rate-deg-s", type=_finite_float, default=DEFAULT_RUDDER_RATE_DEG_S,
+                       help="rudder rate, deg/s")
         g.add_argument("--instant", action="store_true", help="instantaneous rudder")
 
     p = add("run", cmd_run, "Exercise 4: run the ABS model with a fixed rudder; print the final state")
     ship_options(p, 0.0)
     p.add_argument("--duration-s", type=_finite_float, default=1000.0, help="duration in s")
     p = add("circle", cmd_circle, "Exercise 6: turning circle test")
-    ship_options(p, 35.0)
+    ship_options(p, MAX_RUDDER_DEG)
     p.add_argument("--execute-s", type=_finite_float, default=60.0, help="rudder execute time in s")
     rate_options(p)
     p.add_argument("--duration-s", type=_finite_float, default=1200.0, help="duration in s")
@@ -160,7 +155,6 @@ def build_parser():
     rate_options(p)
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
     p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
-    sub.add_parser("bench", help="time the model and the trials").set_defaults(func=cmd_bench)
     p = sub.add_parser("student", help="write the student edition of the notebooks")
     p.add_argument("--out", default="build/student", help="output folder (default build/student)")
     p.set_defaults(func=cmd_student)
@@ -176,7 +170,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         args.func(args)
-    except (ValueError, KeyError, FileNotFoundError, ModelValidityError) as error:
+    except (ValueError, KeyError, FileNotFoundError) as error:  # ModelValidityError is a ValueError
         message = error.args[0] if error.args else str(error)
         print(f"{parser.prog} {args.command}: error: {message}", file=sys.stderr)
         return 2

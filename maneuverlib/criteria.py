@@ -1,11 +1,11 @@
-"""The IMO maneuvering standards, Resolution MSC.137(76) (MODEL.md section 9)."""
-import math
+"""The IMO maneuvering standards, Resolution MSC.137(76) (docs/model.md §9)."""
 from dataclasses import dataclass
 
 import pandas as pd
 
 from .maneuvers import circle_test, crash_stop_test, initial_turning_test, zigzag_test
-from .ship import load_ship
+from .ship import ship_or_default
+from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, knots_to_m_s
 
 
 @dataclass(frozen=True)
@@ -73,24 +73,39 @@ def judge(L_m, speed_m_s, circle=None, initial_turning=None, zigzag_10=None, zig
 
 
 def criteria_table(criteria):
-    """Return a DataFrame of criteria: value, limit, unit, margin and verdict."""
+    """Return a DataFrame of criteria: value, limit, unit, margin and result (pass or FAIL)."""
     rows = [{"criterion": c.name, "value": c.value, "limit": c.limit, "unit": c.unit,
-             "margin": c.limit - c.value, "verdict": "pass" if c.passed else "FAIL", "basis": c.basis}
+             "margin": c.limit - c.value, "result": "pass" if c.passed else "FAIL", "basis": c.basis}
             for c in criteria]
     return pd.DataFrame(rows).set_index("criterion")
 
 
-def imo_criteria(ship=None, speed_kn=None, rate_deg_s=2.32):
-    """Run the IMO set of trials for ship and return (criteria table DataFrame, trial results dict).
+@dataclass(frozen=True)
+class IMOAssessment:
+    """The IMO trials of a ship: the judged criteria, the same as a table, and the trial results."""
+
+    criteria: list
+    table: pd.DataFrame
+    trials: dict
+
+    @property
+    def passed(self):
+        """True when every criterion is met."""
+        return all(c.passed for c in self.criteria)
+
+
+def imo_criteria(ship=None, speed_kn=None, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S):
+    """Run the IMO set of trials for ship and return an IMOAssessment.
 
     The trials: 35 deg turning circles to port and starboard (the worse side is judged), the
-    10 deg initial turning test, and 10/10 and 20/20 zig-zags. Stopping (full astern) is outside
-    the model: the ABS model is valid only while u > 0, so no stopping criterion is judged.
+    10 deg initial turning test, 10/10 and 20/20 zig-zags, and a crash stop (astern command equal to
+    minus the approach speed), which the ABS model can follow only until the ship is at rest
+    (u -> 0): its track reach up to that instant is judged.
     """
-    ship = ship if ship is not None else load_ship()
+    ship = ship_or_default(ship)
     speed_kn = ship.approach_speed_kn if speed_kn is None else speed_kn
-    port = circle_test(ship, speed_kn=speed_kn, rudder_deg=35.0, rate_deg_s=rate_deg_s)
-    starboard = circle_test(ship, speed_kn=speed_kn, rudder_deg=-35.0, rate_deg_s=rate_deg_s)
+    port = circle_test(ship, speed_kn=speed_kn, rudder_deg=MAX_RUDDER_DEG, rate_deg_s=rate_deg_s)
+    starboard = circle_test(ship, speed_kn=speed_kn, rudder_deg=-MAX_RUDDER_DEG, rate_deg_s=rate_deg_s)
     worse = max(port, starboard, key=lambda r: r.metrics["tactical_diameter_m"])
     initial = initial_turning_test(ship, speed_kn=speed_kn, rate_deg_s=rate_deg_s)
     z10 = zigzag_test(ship, speed_kn=speed_kn, rudder_deg=10, heading_deg=10, rate_deg_s=rate_deg_s,
@@ -98,9 +113,8 @@ def imo_criteria(ship=None, speed_kn=None, rate_deg_s=2.32):
     z20 = zigzag_test(ship, speed_kn=speed_kn, rudder_deg=20, heading_deg=20, rate_deg_s=rate_deg_s,
                       reversals=2)
     stop = crash_stop_test(ship, speed_kn=speed_kn, astern_command_kn=-speed_kn)
-    speed_m_s = speed_kn * 1852.0 / 3600.0
-    found = judge(ship.L_m, speed_m_s, worse.metrics, initial.metrics, z10.metrics, z20.metrics,
-                  stop.metrics)
-    results = {"circle_port": port, "circle_starboard": starboard, "initial_turning": initial,
-               "zigzag_10_10": z10, "zigzag_20_20": z20, "crash_stop": stop}
-    return criteria_table(found), results
+    found = judge(ship.L_m, knots_to_m_s(speed_kn), worse.metrics, initial.metrics, z10.metrics,
+                  z20.metrics, stop.metrics)
+    trials = {"circle_port": port, "circle_starboard": starboard, "initial_turning": initial,
+              "zigzag_10_10": z10, "zigzag_20_20": z20, "crash_stop": stop}
+    return IMOAssessment(criteria=found, table=criteria_table(found), trials=trials)

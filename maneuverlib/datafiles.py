@@ -1,12 +1,18 @@
 """Reading the course's TOML data files, where every number carries a unit and a source."""
-import math
 import tomllib
 from pathlib import Path
+
+from . import validate
 
 
 def data_dir():
     """Return the repository's `data/` folder (the course is installed in editable mode)."""
     return Path(__file__).resolve().parent.parent / "data"
+
+
+def data_path(*parts):
+    """Return the path of a file in the course's data folder, e.g. data_path("trials", "x.csv")."""
+    return data_dir().joinpath(*parts)
 
 
 def read_toml(path):
@@ -36,9 +42,7 @@ def entry_value(table, key, path):
 
 def number(value, key, path):
     """Return value as a float, or raise ValueError naming the key and file if it is not a finite number."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{path}: '{key}' must be a finite number, got {value!r}")
-    return float(value)
+    return validate.finite(f"{path}: '{key}'", value)
 
 
 def check_keys(table, expected, path, section):

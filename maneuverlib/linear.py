@@ -1,4 +1,4 @@
-"""The linear sway-yaw model (MODEL.md section 8), linearised about u = u_c, v = r = delta = 0.
+"""The linear sway-yaw model (docs/model.md §8), linearised about u = u_c, v = r = delta = 0.
 
 In nondimensional time t' = t u / L:  M [v', r']' = D [v', r'] + b delta, with
 M = [[m' - Yvp, -Yrp], [-Nvp, Iz' - Nrp]], D = [[Yv, Yr - m'], [Nv, Nr]], b = [Yd, Nd].
@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
-from .ship import KNOT_M_S
+from .units import knots_to_m_s
 
 
 @dataclass(frozen=True)
@@ -40,18 +40,35 @@ def linear_model(ship):
     return LinearModel(M=M, D=D, b=np.array([d.Yd, d.Nd]), L_m=ship.L_m)
 
 
+def stability_index_prime(derivatives, m_prime):
+    """Return C = Yv Nr - Nv (Yr - m') from the derivatives and the prime mass."""
+    d = derivatives
+    return d.Yv * d.Nr - d.Nv * (d.Yr - m_prime)
+
+
 def stability_index(ship):
-    """Return C = Yv Nr - Nv (Yr - m'): C > 0 course-stable, C < 0 course-unstable."""
-    d = ship.derivatives
-    return d.Yv * d.Nr - d.Nv * (d.Yr - ship.m_prime)
+    """Return the ship's C = Yv Nr - Nv (Yr - m'): C > 0 course-stable, C < 0 course-unstable."""
+    return stability_index_prime(ship.derivatives, ship.m_prime)
+
+
+@dataclass(frozen=True)
+class Eigenvalues:
+    """Eigenvalues of the linear sway-yaw system, sorted by real part: nondimensional and in 1/s."""
+
+    prime: np.ndarray
+    per_second: np.ndarray
+
+
+def _speed_m_s(ship, speed_kn):
+    """Return speed_kn in m/s, or the ship's approach speed when speed_kn is None."""
+    return knots_to_m_s(ship.approach_speed_kn if speed_kn is None else speed_kn)
 
 
 def eigenvalues(ship, speed_kn=None):
-    """Return (nondimensional, per-second) eigenvalues of the linear sway-yaw system at speed_kn."""
-    speed = (speed_kn if speed_kn is not None else ship.approach_speed_kn) * KNOT_M_S
+    """Return the Eigenvalues of the linear sway-yaw system at speed_kn (default: approach speed)."""
     prime = np.linalg.eigvals(linear_model(ship).A)
     prime = prime[np.argsort(prime.real)]
-    return prime, prime * speed / ship.L_m
+    return Eigenvalues(prime=prime, per_second=prime * _speed_m_s(ship, speed_kn) / ship.L_m)
 
 
 @dataclass(frozen=True)
@@ -69,15 +86,29 @@ class Nomoto:
         return self.T1_prime + self.T2_prime - self.T3_prime
 
     def in_seconds(self, speed_m_s, L_m):
-        """Return (K in 1/s, T in s) of the first-order model at a speed (m/s) and length (m)."""
-        return self.K_prime * speed_m_s / L_m, self.T_prime * L_m / speed_m_s
+        """Return the NomotoSeconds at a speed (m/s) and ship length (m)."""
+        time = L_m / speed_m_s  # one ship length's travel time converts t' to seconds
+        return NomotoSeconds(K_per_s=self.K_prime / time, T_s=self.T_prime * time,
+                             T1_s=self.T1_prime * time, T2_s=self.T2_prime * time,
+                             T3_s=self.T3_prime * time)
+
+
+@dataclass(frozen=True)
+class NomotoSeconds:
+    """Nomoto's constants in real time: gain K (1/s) and time constants T, T1, T2, T3 (s)."""
+
+    K_per_s: float
+    T_s: float
+    T1_s: float
+    T2_s: float
+    T3_s: float
 
 
 def nomoto(ship):
     """Return the Nomoto constants of the linear model: r/delta = K (1 + T3 s)/((1 + T1 s)(1 + T2 s))."""
     lin = linear_model(ship)
     M, D, b = lin.M, lin.D, lin.b
-    det_d = np.linalg.det(D)  # equals the stability index C
+    det_d = np.linalg.det(D)  # equals the stability index C (tests/test_linear.py checks it)
     gain = (D[1, 0] * b[0] - D[0, 0] * b[1]) / det_d
     t_sum = -(M[0, 0] * D[1, 1] + M[1, 1] * D[0, 0] - M[0, 1] * D[1, 0] - M[1, 0] * D[0, 1]) / det_d
     t_product = np.linalg.det(M) / det_d
@@ -90,7 +121,7 @@ def nomoto(ship):
 def linear_response(ship, rudder_deg, duration_s=1000.0, speed_kn=None, sample_s=1.0):
     """Return a DataFrame (index t_s) of v (m/s), r (deg/s) and heading (deg) of the linear model
     for a rudder step of rudder_deg at t = 0 (speed fixed at speed_kn)."""
-    speed = (speed_kn if speed_kn is not None else ship.approach_speed_kn) * KNOT_M_S
+    speed = _speed_m_s(ship, speed_kn)
     lin = linear_model(ship)
     A, B, L = lin.A, lin.B, ship.L_m
     delta = np.radians(rudder_deg)

@@ -1,44 +1,72 @@
-"""The standard trials (MODEL.md section 9): straight run, turning circle, zig-zag, initial turning.
+"""The standard trials (docs/model.md §9): straight run, turning circle, zig-zag, initial turning.
 
 Each trial returns a :class:`TrialResult`: the time series as a DataFrame (index ``t_s``; SI units
 and degrees) and ``metrics``, a dict of named numbers in metres, seconds and degrees.
-Rudder sign convention: positive ``rudder_deg`` turns the ship to port (MODEL.md section 2).
+Rudder sign convention: positive ``rudder_deg`` turns the ship to port (docs/model.md §2).
 """
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-from scipy.integrate import quad
+from scipy.optimize import fsolve
 
 from . import validate
-from .abs_model import prepare
-from .metrics import overshoot_angles, turning_geometry
-from .rudder import DEFAULT_RATE_DEG_S, SteeringGear
-from .ship import KNOT_M_S, load_ship
-from .simulate import ATOL, RTOL, Crossing, Trajectory, run_phase
+from .abs_model import accelerations, prepare
+from .geometry import overshoot_angles, turning_geometry
+from .rudder import SteeringGear
+from .ship import ship_or_default
+from .simulate import ATOL, RTOL, Crossing, Phase, Trajectory, run_phase
+from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_SPEED_KN, MIN_SPEED_KN, knots_to_m_s, rudder_range_text
 
-MAX_SPEED_KN = 30.0
+
+@dataclass(frozen=True)
+class Mark:
+    """A named instant of a trial, for plots: time (s), position (m) and heading (deg)."""
+
+    t_s: float
+    x0_m: float
+    y0_m: float
+    heading_deg: float
 
 
 @dataclass(frozen=True)
 class TrialResult:
-    """A simulated trial: its kind, settings, time series and metrics."""
+    """A simulated trial: its kind, settings, time series, metrics (numbers only) and marks.
+
+    ``turn_side`` is "port" or "starboard": the side of the turn (circle, initial turning) or of
+    the first rudder (zig-zag); empty where it does not apply.
+    """
 
     kind: str
     settings: dict
     series: pd.DataFrame
     metrics: dict
-    marks: dict = field(default_factory=dict)  # named instants: name -> (t_s, x0_m, y0_m, heading_deg)
+    marks: dict = field(default_factory=dict)  # name -> Mark
     L_m: float = float("nan")
+    turn_side: str = ""
 
 
 def _setup(ship, speed_kn, rate_deg_s):
     """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs."""
-    ship = ship if ship is not None else load_ship()
-    speed = validate.in_range("speed_kn", speed_kn, 0.5, MAX_SPEED_KN, "kn")
+    ship = ship_or_default(ship)
+    speed = validate.speed_kn("speed_kn", speed_kn)
     gear = SteeringGear(rate_deg_s=rate_deg_s)
-    return ship, prepare(ship), speed * KNOT_M_S, gear
+    return ship, prepare(ship), knots_to_m_s(speed), gear
+
+
+def _turning_command(gear, rudder_deg, trial):
+    """Return (command in rad, turn): turn = -1 for a port turn (heading decreasing), +1 starboard."""
+    command = gear.command_rad(rudder_deg)
+    if command == 0:
+        raise ValueError(f"rudder_deg must not be 0 for {trial} (the limits are "
+                         f"{rudder_range_text(gear.max_rudder_deg)}, without 0)")
+    return command, (-1.0 if command > 0 else 1.0)  # positive rudder turns to port
+
+
+def _side(turn):
+    """Return "port" for turn = -1 (heading decreasing) and "starboard" for +1."""
+    return "port" if turn < 0 else "starboard"
 
 
 def _initial_state(u_c):
@@ -47,8 +75,8 @@ def _initial_state(u_c):
 
 
 def _mark(t, state):
-    """Return a (t_s, x0_m, y0_m, heading_deg) tuple for a plot mark."""
-    return (float(t), float(state[3]), float(state[4]), math.degrees(state[5]))
+    """Return the Mark of a state at time t."""
+    return Mark(float(t), float(state[3]), float(state[4]), math.degrees(state[5]))
 
 
 def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, rate_deg_s=None,
@@ -66,8 +94,8 @@ def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, ra
         state0[:3] = [validate.positive("start u", start[0]), validate.finite("start v", start[1]),
                       validate.finite("start r", start[2])]
     trajectory = Trajectory()
-    t, state, _ = run_phase(model, trajectory, 0.0, state0, duration, u_c, command,
-                            gear, rtol=rtol, atol=atol)
+    t, state, _ = run_phase(model, trajectory, 0.0, state0, Phase(duration, u_c, command, gear),
+                            rtol=rtol, atol=atol)
     final = {
         "u_m_s": float(state[0]), "v_m_s": float(state[1]), "r_deg_s": math.degrees(state[2]),
         "heading_deg": math.degrees(state[5]), "x0_m": float(state[3]), "y0_m": float(state[4]),
@@ -78,7 +106,7 @@ def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, ra
 
 
 def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
-                rate_deg_s=DEFAULT_RATE_DEG_S, duration_s=1200.0, sample_s=1.0, rtol=RTOL,
+                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, duration_s=1200.0, sample_s=1.0, rtol=RTOL,
                 atol=ATOL):
     """Return a TrialResult of a turning circle: straight until execute_s, then rudder_deg.
 
@@ -87,27 +115,24 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     ``time_to_180_s`` (from execute), and the steady turn at the end of the run:
     ``steady_speed_ratio``, ``steady_drift_deg`` (atan2(-v, u), signed), ``steady_yaw_rate_deg_s``
     (signed) and ``steady_turning_diameter_m`` (2 U/|r|). Transfer and tactical diameter are
-    positive towards the side of the turn; ``turn_side`` says which side.
+    positive towards the side of the turn; the result's ``turn_side`` says which side.
     """
     ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
-    command = gear.command_rad(rudder_deg)
-    if rudder_deg == 0:
-        raise ValueError("rudder_deg must not be 0 for a turning circle (the limits are -35 to 35 deg)")
+    command, turn = _turning_command(gear, rudder_deg, "a turning circle")
     execute = validate.in_range("execute_s", execute_s, 0.0, 3600.0, "s")
     duration = validate.in_range("duration_s", duration_s, execute + 60.0, 36000.0, "s")
-    turn = -1.0 if command > 0 else 1.0  # port turns decrease the heading
 
     trajectory = Trajectory()
     state = _initial_state(u_c)
     t = 0.0
     if execute > 0:
-        t, state, _ = run_phase(model, trajectory, 0.0, state, execute, u_c, 0.0, gear,
+        t, state, _ = run_phase(model, trajectory, 0.0, state, Phase(execute, u_c, 0.0, gear),
                                 rtol=rtol, atol=atol)
     x_e, y_e, psi_e = state[3], state[4], state[5]
     watch = [Crossing(f"turned_{angle}", _heading_change(psi_e, turn, angle), 0)
              for angle in (10, 90, 180, 360)]
-    t, state, _ = run_phase(model, trajectory, t, state, duration, u_c, command, gear,
-                            watch=watch, rtol=rtol, atol=atol)
+    t, state, _ = run_phase(model, trajectory, t, state,
+                            Phase(duration, u_c, command, gear, watch=tuple(watch)), rtol=rtol, atol=atol)
     marks = {"execute": _mark(execute, trajectory.state_at(execute))}
     hits = {}
     for angle in (90, 180):
@@ -130,10 +155,9 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     )
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, execute_s=execute,
                     rate_deg_s=rate_deg_s, duration_s=duration)
-    result_metrics = {k: float(v) for k, v in metrics.items()}
-    result_metrics["turn_side"] = "port" if turn < 0 else "starboard"
-    return TrialResult("circle", settings, trajectory.frame(sample_s), result_metrics, marks,
-                       L_m=ship.L_m)
+    return TrialResult("circle", settings, trajectory.frame(sample_s),
+                       {k: float(v) for k, v in metrics.items()}, marks, L_m=ship.L_m,
+                       turn_side=_side(turn))
 
 
 def _heading_change(psi_ref, turn, angle_deg):
@@ -143,7 +167,7 @@ def _heading_change(psi_ref, turn, angle_deg):
 
 
 def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
-                rate_deg_s=DEFAULT_RATE_DEG_S, reversals=4, sample_s=1.0, rtol=RTOL, atol=ATOL):
+                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, reversals=4, sample_s=1.0, rtol=RTOL, atol=ATOL):
     """Return a TrialResult of a zig-zag rudder_deg/heading_deg; the first rudder is to port.
 
     The rudder is executed at t = 0. Each reversal happens when the heading has changed by
@@ -174,9 +198,8 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
         else:     # the next reversal: the heading has changed by heading_deg to this side
             stop = Crossing("reversal", _heading_change(psi0, side, heading_deg), int(side))
         trajectory.crossings.pop("yaw_extreme", None)
-        t, state, stopped = run_phase(model, trajectory, t, state, t_limit, u_c, command, gear,
-                                      watch=[yaw_extreme] if k > 0 else [], stop=stop,
-                                      rtol=rtol, atol=atol)
+        phase = Phase(t_limit, u_c, command, gear, watch=(yaw_extreme,) if k > 0 else (), stop=stop)
+        t, state, stopped = run_phase(model, trajectory, t, state, phase, rtol=rtol, atol=atol)
         if not stopped:
             raise ValueError("the zig-zag did not reach its check heading; the rudder is too small "
                              "to turn this ship against its instability")
@@ -203,46 +226,46 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=heading_deg,
                     rate_deg_s=rate_deg_s, reversals=reversals)
-    return TrialResult("zigzag", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m)
+    return TrialResult("zigzag", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m,
+                       turn_side="port")
 
 
 def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
-                         rate_deg_s=DEFAULT_RATE_DEG_S, rtol=RTOL, atol=ATOL):
+                         rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, rtol=RTOL, atol=ATOL):
     """Return a TrialResult with ``distance_m``: the track length from execute (t = 0) until the
     heading has changed heading_deg, and ``time_s`` to get there (IMO initial turning ability)."""
     ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
-    command = gear.command_rad(rudder_deg)
-    if command == 0:
-        raise ValueError("rudder_deg must not be 0 for an initial turning test (-35 to 35 deg)")
+    command, turn = _turning_command(gear, rudder_deg, "an initial turning test")
     change = validate.in_range("heading_deg", heading_deg, 1.0, 90.0, "deg")
-    turn = -1.0 if command > 0 else 1.0
     trajectory = Trajectory()
     stop = Crossing("turned", _heading_change(0.0, turn, change), 0)
-    t, state, stopped = run_phase(model, trajectory, 0.0, _initial_state(u_c), 3600.0, u_c, command,
-                                  gear, stop=stop, rtol=rtol, atol=atol)
+    t, state, stopped = run_phase(model, trajectory, 0.0, _initial_state(u_c),
+                                  Phase(3600.0, u_c, command, gear, stop=stop), rtol=rtol, atol=atol)
     if not stopped:
         raise ValueError(f"the heading did not change by {change:g} deg within an hour")
-    distance = 0.0
-    for start, end, sol in trajectory.pieces:
-        distance += quad(lambda s: math.hypot(*sol(s)[:2]), start, end, epsabs=1e-6, epsrel=1e-10)[0]
-    metrics = {"distance_m": distance, "time_s": t}
+    metrics = {"distance_m": trajectory.track_length_m(), "time_s": t}
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=change, rate_deg_s=rate_deg_s)
     return TrialResult("initial_turning", settings, trajectory.frame(1.0), metrics,
-                       {"turned": _mark(t, state)}, L_m=ship.L_m)
+                       {"turned": _mark(t, state)}, L_m=ship.L_m, turn_side=_side(turn))
+
+
+@dataclass(frozen=True)
+class NeutralRudder:
+    """The steady straight course: the rudder angle (deg) that holds it, and u, v there (m/s)."""
+
+    rudder_deg: float
+    u_m_s: float
+    v_m_s: float
 
 
 def neutral_rudder(ship=None, speed_kn=15.0):
-    """Return (rudder_deg, u_m_s, v_m_s): the steady straight course (r = 0) at command speed_kn.
+    """Return the NeutralRudder of the steady straight course (r = 0) at command speed_kn.
 
     Solves u_dot = v_dot = r_dot = 0 with r = 0 for u, v and the rudder angle that cancels the
     single-screw asymmetry.
     """
-    from scipy.optimize import fsolve
-
-    from .abs_model import accelerations
-
-    ship = ship if ship is not None else load_ship()
-    u_c = validate.in_range("speed_kn", speed_kn, 0.5, MAX_SPEED_KN, "kn") * KNOT_M_S
+    ship = ship_or_default(ship)
+    u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
 
     def residual(x):
         u, v, delta = x
@@ -253,7 +276,7 @@ def neutral_rudder(ship=None, speed_kn=15.0):
     if ok != 1:
         raise RuntimeError(f"no steady straight course found: {message}")
     u, v, delta = solution
-    return math.degrees(delta), float(u), float(v)
+    return NeutralRudder(math.degrees(delta), float(u), float(v))
 
 
 def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL, atol=ATOL):
@@ -265,16 +288,14 @@ def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL
     ``lateral_deviation_m`` and ``time_to_stop_s``.
     """
     ship, model, u_c, gear = _setup(ship, speed_kn, None)
-    astern = validate.in_range("astern_command_kn", astern_command_kn, -MAX_SPEED_KN, -0.5, "kn")
+    astern = validate.in_range("astern_command_kn", astern_command_kn, -MAX_SPEED_KN, -MIN_SPEED_KN, "kn")
     trajectory = Trajectory()
-    t, state, stopped = run_phase(model, trajectory, 0.0, _initial_state(u_c), 7200.0,
-                                  astern * KNOT_M_S, 0.0, gear, rtol=rtol, atol=atol, end_at_rest=True,
-                                  max_step=0.5)  # short steps: no trial stage may reach u <= 0
+    # Short steps: no stage of an integrator step may reach u <= 0 before the rest event fires.
+    phase = Phase(7200.0, knots_to_m_s(astern), 0.0, gear, end_at_rest=True, max_step=0.5)
+    t, state, stopped = run_phase(model, trajectory, 0.0, _initial_state(u_c), phase, rtol=rtol, atol=atol)
     if not stopped:
         raise ValueError("the ship did not stop within two hours; use a stronger astern_command_kn")
-    distance = sum(quad(lambda s: math.hypot(*sol(s)[:2]), start, end, epsrel=1e-10)[0]
-                   for start, end, sol in trajectory.pieces)
-    metrics = {"track_reach_m": distance, "head_reach_m": float(state[3]),
+    metrics = {"track_reach_m": trajectory.track_length_m(), "head_reach_m": float(state[3]),
                "lateral_deviation_m": float(state[4]), "time_to_stop_s": float(t)}
     settings = dict(speed_kn=speed_kn, astern_command_kn=astern)
     return TrialResult("crash_stop", settings, trajectory.frame(1.0), metrics,

@@ -32,16 +32,18 @@ def hull_outline(x0_m, y0_m, heading_rad, L_m, B_m):
 def track(series, ax=None, L_m=None, B_m=None, outline_every_s=None, label=None, **style):
     """Plot a trajectory (east horizontal, north vertical, equal aspect); return the Axes.
 
+    ``series`` holds a simulated trial's ``x0_m``/``y0_m`` or a trial record's ``north_m``/``east_m``.
     With L_m, B_m and outline_every_s the ship's outline is drawn to scale at those intervals.
     """
     ax = _axes(ax)
-    line, = ax.plot(series["y0_m"], series["x0_m"], label=label, **style)
+    north, east = ("x0_m", "y0_m") if "x0_m" in series else ("north_m", "east_m")
+    line, = ax.plot(series[east], series[north], label=label, **style)
     if outline_every_s and L_m and B_m:
         times = np.arange(series.index[0], series.index[-1] + 1e-9, outline_every_s)
         rows = series.iloc[np.searchsorted(series.index, times).clip(0, len(series) - 1)]
         for _, row in rows.iterrows():
-            east, north = hull_outline(row["x0_m"], row["y0_m"], math.radians(row["heading_deg"]), L_m, B_m)
-            ax.fill(east, north, color=line.get_color(), alpha=0.25, lw=0.8)
+            e, n = hull_outline(row[north], row[east], math.radians(row["heading_deg"]), L_m, B_m)
+            ax.fill(e, n, color=line.get_color(), alpha=0.25, lw=0.8)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("east y0 [m]")
     ax.set_ylabel("north x0 [m]")
@@ -52,12 +54,12 @@ def track(series, ax=None, L_m=None, B_m=None, outline_every_s=None, label=None,
 def circle_marks(result, ax):
     """Mark execute, advance, transfer and tactical diameter of a circle test on a track Axes."""
     m, marks = result.metrics, result.marks
-    _, xe, ye, he = marks["execute"]
-    _, x90, y90, _ = marks["turned_90"]
-    _, x180, y180, _ = marks["turned_180"]
-    psi = math.radians(he)
+    execute, at_90, at_180 = marks["execute"], marks["turned_90"], marks["turned_180"]
+    xe, ye = execute.x0_m, execute.y0_m
+    x90, y90, x180, y180 = at_90.x0_m, at_90.y0_m, at_180.x0_m, at_180.y0_m
+    psi = math.radians(execute.heading_deg)
     along = np.array([math.sin(psi), math.cos(psi)])  # (east, north) of the approach heading
-    side = 1.0 if m["turn_side"] == "starboard" else -1.0
+    side = 1.0 if result.turn_side == "starboard" else -1.0
     across = side * np.array([math.cos(psi), -math.sin(psi)])
     start = np.array([ye, xe])
     foot90 = start + m["advance_m"] * along
@@ -89,7 +91,8 @@ def zigzag(result, axes=None):
     for t in result.metrics["reversal_times_s"]:
         ax.axvline(t, color="gray", lw=0.5)
     for k, overshoot in enumerate(result.metrics["overshoots_deg"], start=1):
-        t, _, _, heading = result.marks[f"extreme_{k}"]
+        mark = result.marks[f"extreme_{k}"]
+        t, heading = mark.t_s, mark.heading_deg
         ax.plot(t, heading, "v" if heading < 0 else "^", color="C3")
         ax.annotate(f"overshoot {k}: {overshoot:.1f}°", (t, heading), textcoords="offset points",
                     xytext=(5, -14 if heading < 0 else 6), fontsize=8, color="C3")

@@ -18,8 +18,7 @@ import numpy as np
 import pandas as pd
 from scipy.signal import savgol_filter
 
-from .criteria import judge
-from .metrics import overshoot_angles, turning_geometry
+from .geometry import overshoot_angles, turning_geometry
 
 WGS84_A = 6378137.0                 # semi-major axis, m
 WGS84_F = 1 / 298.257223563         # flattening
@@ -190,7 +189,7 @@ def circle_metrics(record, execute_s=None):
     metrics = turning_geometry(_interp(record, execute, "north_m"), _interp(record, execute, "east_m"),
                                math.radians(psi_e), *at[90], *at[180], turn)
     metrics.update(time_to_90_s=times[90] - execute, time_to_180_s=times[180] - execute,
-                   execute_s=execute, turn_side="port" if turn < 0 else "starboard")
+                   execute_s=execute)
     return metrics
 
 
@@ -234,7 +233,3 @@ def zigzag_metrics(record, heading_deg=10.0, execute_s=None, fit_s=20.0):
             "period_s": reversals[2] - reversals[0] if len(reversals) >= 3 else float("nan"),
             "reversal_times_s": [r - execute for r in reversals], "execute_s": execute}
 
-
-def verdict(L_m, speed_kn, circle=None, zigzag_10=None):
-    """Return the IMO criteria (list of Criterion) for the metrics of evaluated records."""
-    return judge(L_m, speed_kn * 1852.0 / 3600.0, circle=circle, zigzag_10=zigzag_10)

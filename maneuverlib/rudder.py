@@ -1,4 +1,4 @@
-"""The steering gear (MODEL.md section 6): the rudder angle moves at a constant rate to the command.
+"""The steering gear (docs/model.md §6): the rudder angle moves at a constant rate to the command.
 
 The rudder angle is part of the state. While it differs from the command it moves at
 ``rate_deg_s`` towards it; at the command it stops exactly (the simulator ends the ramp with an
@@ -8,16 +8,14 @@ import math
 from dataclasses import dataclass
 
 from . import validate
-
-DEFAULT_RATE_DEG_S = 2.32  # 35 deg one side to 30 deg the other in 28 s (SOLAS steering gear)
-MAX_RUDDER_DEG = 35.0
+from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG
 
 
 @dataclass(frozen=True)
 class SteeringGear:
     """A steering gear: rate in deg/s (None for instantaneous) and the largest angle in deg."""
 
-    rate_deg_s: float | None = DEFAULT_RATE_DEG_S
+    rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S
     max_rudder_deg: float = MAX_RUDDER_DEG
 
     def __post_init__(self):

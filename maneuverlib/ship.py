@@ -4,13 +4,13 @@ A ship is a frozen dataclass. To try a variant (Exercise 5), derive a new ship w
 :func:`modified` - the data file is never edited and nothing is changed in place.
 """
 import dataclasses
-import math
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
-from .datafiles import check_keys, data_dir, entry_value, number, read_toml
-
-KNOT_M_S = 1852.0 / 3600.0  # one international knot in m/s
+from . import validate
+from .datafiles import check_keys, data_path, entry_value, number, read_toml
+from .units import KNOT_M_S
 
 SURGE_NAMES = ("Xup", "Xvr", "Xvv", "Xdd", "Xrr", "Xvvn", "Xddnn")
 SWAY_NAMES = ("Yvp", "Ys", "Yv", "Yvv", "Yr", "Ydr", "Yvr", "Yrp", "Yd", "Ydn", "Yrn", "Yvn",
@@ -85,16 +85,19 @@ class Ship:
     B_m: float
     m_prime: float
     Iz_prime: float
-    xG_m: float
     rho_kg_m3: float
     approach_speed_kn: float
     derivatives: Derivatives
-    source_file: str = ""
 
     @property
     def mass_kg(self):
         """Displacement mass m = (rho/2) L^3 m' in kg."""
         return 0.5 * self.rho_kg_m3 * self.L_m**3 * self.m_prime
+
+    @property
+    def Iz_kg_m2(self):
+        """Yaw moment of inertia I_z = (rho/2) L^5 Iz' in kg m^2."""
+        return 0.5 * self.rho_kg_m3 * self.L_m**5 * self.Iz_prime
 
     @property
     def approach_speed_m_s(self):
@@ -104,7 +107,18 @@ class Ship:
 
 def default_ship_path():
     """Return the path of the course's default ship file, data/vlcc.toml."""
-    return data_dir() / "vlcc.toml"
+    return data_path("vlcc.toml")
+
+
+@functools.cache
+def default_ship():
+    """Return the course's VLCC, read from data/vlcc.toml once (a Ship is immutable, so one serves all)."""
+    return load_ship()
+
+
+def ship_or_default(ship):
+    """Return ship, or the course's default VLCC when ship is None."""
+    return default_ship() if ship is None else ship
 
 
 def load_ship(path=None):
@@ -126,7 +140,7 @@ def load_ship(path=None):
             raise ValueError(f"{path}: '{key}' must be > 0 (a physical ship), got {p[key]!r}")
     if p["xG"] != 0.0:
         raise ValueError(f"{path}: 'xG' must be 0: the course's equations put the centre of "
-                         f"gravity at midships (MODEL.md section 2), got {p['xG']!r}")
+                         f"gravity at midships (docs/model.md §2), got {p['xG']!r}")
     d = {}
     for key in ("a", "b", "c"):
         entry = doc["derivatives"][key]
@@ -139,8 +153,8 @@ def load_ship(path=None):
     if not isinstance(name, str):
         raise ValueError(f"{path}: [ship] needs a 'name' string")
     return Ship(name=name, L_m=p["L"], B_m=p["B"], m_prime=p["m_prime"], Iz_prime=p["Iz_prime"],
-                xG_m=p["xG"], rho_kg_m3=p["rho"], approach_speed_kn=p["approach_speed"],
-                derivatives=Derivatives(**d), source_file=str(path))
+                rho_kg_m3=p["rho"], approach_speed_kn=p["approach_speed"],
+                derivatives=Derivatives(**d))
 
 
 def modified(ship, scale=None, values=None, name=None):
@@ -160,7 +174,7 @@ def modified(ship, scale=None, values=None, name=None):
     allowed_ship = ("m_prime", "Iz_prime", "L_m", "B_m", "rho_kg_m3", "approach_speed_kn")
     for mapping, is_scale in ((scale or {}, True), (values or {}, False)):
         for key, amount in mapping.items():
-            amount = _finite(key, amount)
+            amount = validate.finite(f"value for '{key}'", amount)
             for field in expand(key):
                 if field in ("a", "b", "c"):
                     old = derivative_changes.get(field, getattr(ship.derivatives, field))
@@ -182,9 +196,3 @@ def modified(ship, scale=None, values=None, name=None):
     label = name or (ship.name if not (derivative_changes or ship_changes) else f"{ship.name} (modified)")
     return dataclasses.replace(ship, derivatives=derivatives, name=label, **ship_changes)
 
-
-def _finite(key, amount):
-    """Return amount as a float, or raise ValueError naming key if it is not finite."""
-    if isinstance(amount, bool) or not isinstance(amount, (int, float)) or not math.isfinite(amount):
-        raise ValueError(f"value for '{key}' must be a finite number, got {amount!r}")
-    return float(amount)

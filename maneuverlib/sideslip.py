@@ -1,8 +1,8 @@
-"""Exercise 5: what a drift angle costs (MODEL.md section 10).
+"""Exercise 5: what a drift angle costs (docs/model.md §10).
 
 At r = 0, delta = 0 and the same u and u_c (eta = 1), a drift angle beta = atan2(-v, u) means
 v = -u tan(beta). Two measures of the penalty, both relative to the reference resistance
-R = -a_2 (rho/2) L^2 u^2 (MODEL.md section 5):
+R = -a_2 (rho/2) L^2 u^2 (docs/model.md §5):
 
 (a) the change of the body-axis surge force X_H, and
 (b) the drag along the path, -(X_H u + Y_H v) / sqrt(u^2 + v^2): the hull force against the velocity.
@@ -10,18 +10,18 @@ R = -a_2 (rho/2) L^2 u^2 (MODEL.md section 5):
 import math
 from dataclasses import dataclass
 
-import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
 from . import validate
-from .abs_model import hull_forces
-from .ship import KNOT_M_S, load_ship
+from .abs_model import force_scale, hull_forces
+from .ship import ship_or_default
+from .units import knots_to_m_s
 
 
 def reference_resistance(ship, u):
     """Return the resistance R = -a_2 (rho/2) L^2 u^2 in N (propeller at zero command)."""
-    return -ship.derivatives.a[1] * 0.5 * ship.rho_kg_m3 * ship.L_m**2 * u**2
+    return -ship.derivatives.a[1] * force_scale(ship, u)
 
 
 @dataclass(frozen=True)
@@ -45,15 +45,20 @@ class DriftPenalty:
         return self.path_drag_n / self.resistance_n
 
 
+def path_drag(x_n, y_n, u, v):
+    """Return the hull force against the velocity, -(X u + Y v) / sqrt(u^2 + v^2), in N."""
+    return -(x_n * u + y_n * v) / math.hypot(u, v)
+
+
 def drift_penalty(beta_deg, ship=None, speed_kn=15.0):
     """Return the DriftPenalty at drift angle beta_deg (positive: v < 0, drifting to port)."""
-    ship = ship if ship is not None else load_ship()
+    ship = ship_or_default(ship)
     beta = math.radians(validate.in_range("beta_deg", beta_deg, -60.0, 60.0, "deg"))
-    u = validate.in_range("speed_kn", speed_kn, 0.5, 30.0, "kn") * KNOT_M_S
+    u = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
     v = -u * math.tan(beta)
     x0, _, _ = hull_forces(ship, u, 0.0, 0.0, 0.0, u)
     x, y, _ = hull_forces(ship, u, v, 0.0, 0.0, u)
-    drag = -(x * u + y * v) / math.hypot(u, v)
+    drag = path_drag(x, y, u, v)
     return DriftPenalty(beta_deg=float(beta_deg), delta_x_n=x - x0, path_drag_n=drag, side_force_n=y,
                         resistance_n=reference_resistance(ship, u))
 
@@ -76,13 +81,13 @@ def speed_at_drift(beta_deg, ship=None, speed_kn=15.0):
     The propeller setting stays that of speed_kn; the drift is held by a force square to the path
     (a beam wind, say), so only the drag along the path has to be balanced by the propeller.
     """
-    ship = ship if ship is not None else load_ship()
+    ship = ship_or_default(ship)
     beta = math.radians(validate.in_range("beta_deg", beta_deg, -60.0, 60.0, "deg"))
-    u_c = speed_kn * KNOT_M_S
+    u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
 
     def along_path_force(speed):
         u, v = speed * math.cos(beta), -speed * math.sin(beta)
         x, y, _ = hull_forces(ship, u, v, 0.0, 0.0, u_c)
-        return (x * u + y * v) / speed
+        return -path_drag(x, y, u, v)
 
     return brentq(along_path_force, 0.2 * u_c, 1.2 * u_c, xtol=1e-10)

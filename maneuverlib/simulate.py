@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-from scipy.integrate import solve_ivp
+from scipy.integrate import quad, solve_ivp
 
 from .abs_model import STATE_NAMES, ModelValidityError
 
@@ -52,6 +52,14 @@ class Trajectory:
         """Return (t, state) of the first crossing called name, or None."""
         hits = self.crossings.get(name, [])
         return hits[0] if hits else None
+
+    def track_length_m(self):
+        """Return the distance sailed along the track (m): the integral of the speed over time."""
+        total = 0.0
+        for start, end, sol in self.pieces:
+            speed = sol  # bound per piece: quad runs before the next piece replaces it
+            total += quad(lambda s, f=speed: math.hypot(*f(s)[:2]), start, end, epsabs=1e-6, epsrel=1e-10)[0]
+        return total
 
     def frame(self, sample_s=1.0):
         """Return the trajectory sampled every sample_s seconds (and at the end) as a DataFrame."""
@@ -95,21 +103,39 @@ def _scipy_event(fn, direction, terminal):
     return event
 
 
-def run_phase(model, trajectory, t0, state0, t_end, u_c, command_rad, gear, watch=(), stop=None,
-              rtol=RTOL, atol=ATOL, end_at_rest=False, max_step=math.inf):
-    """Integrate from (t0, state0) with a constant rudder command until t_end or the stop event.
+@dataclass(frozen=True)
+class Phase:
+    """One phase of a maneuver: a constant rudder command (rad) and command speed u_c (m/s) until
+    t_end (s) or the ``stop`` crossing; ``watch`` crossings are recorded on the way.
 
-    Appends the dense output to ``trajectory`` and records every ``watch`` crossing; returns
-    ``(t, state, stopped)`` at the end, where ``stopped`` says whether ``stop`` ended the phase.
-    If the surge speed falls to U_MIN_M_S the model's validity ends: ModelValidityError, or, with
-    ``end_at_rest=True`` (a crash stop), the phase ends there with ``stopped = True``.
+    With ``end_at_rest=True`` (a crash stop) the phase ends where the surge speed reaches
+    U_MIN_M_S instead of raising ModelValidityError. ``max_step`` bounds the integrator's step (s).
+    """
+
+    t_end: float
+    u_c: float
+    command_rad: float
+    gear: object
+    watch: tuple = ()
+    stop: Crossing | None = None
+    end_at_rest: bool = False
+    max_step: float = math.inf
+
+
+def run_phase(model, trajectory, t0, state0, phase, rtol=RTOL, atol=ATOL):
+    """Integrate a Phase from (t0, state0); return ``(t, state, stopped)`` at its end.
+
+    Appends the dense output to ``trajectory`` and records every ``watch`` crossing; ``stopped``
+    says whether ``phase.stop`` (or, with ``end_at_rest``, the ship coming to rest) ended it.
+    If the surge speed falls to U_MIN_M_S the model's validity ends: ModelValidityError.
     """
     state = np.array(state0, dtype=float)
+    command, gear, watch, stop = phase.command_rad, phase.gear, tuple(phase.watch), phase.stop
     if math.isinf(gear.rate_rad_s):
-        state[6] = command_rad
+        state[6] = command
     t = t0
-    while t < t_end:
-        gap = command_rad - state[6]
+    while t < phase.t_end:
+        gap = command - state[6]
         ramping = abs(gap) > 1e-12
         rate = math.copysign(gear.rate_rad_s, gap) if ramping else 0.0
         events = [_scipy_event(c.fn, c.direction, False) for c in watch]
@@ -117,9 +143,9 @@ def run_phase(model, trajectory, t0, state0, t_end, u_c, command_rad, gear, watc
         if stop is not None:
             events.append(_scipy_event(stop.fn, stop.direction, True))
         if ramping:
-            events.append(_scipy_event(lambda _t, y: y[6] - command_rad, 0, True))
-        sol = solve_ivp(model.rhs, (t, t_end), state, args=(u_c, rate), events=events,
-                        dense_output=True, rtol=rtol, atol=atol, max_step=max_step)
+            events.append(_scipy_event(lambda _t, y: y[6] - command, 0, True))
+        sol = solve_ivp(model.rhs, (t, phase.t_end), state, args=(phase.u_c, rate), events=events,
+                        dense_output=True, rtol=rtol, atol=atol, max_step=phase.max_step)
         if sol.status == -1:
             raise RuntimeError(f"integration failed at t = {sol.t[-1]:.2f} s: {sol.message}")
         trajectory.pieces.append((t, float(sol.t[-1]), sol.sol))
@@ -127,7 +153,7 @@ def run_phase(model, trajectory, t0, state0, t_end, u_c, command_rad, gear, watc
             trajectory.crossings.setdefault(c.name, []).extend(zip(times, states))
         t, state = float(sol.t[-1]), sol.y[:, -1].copy()
         if len(sol.t_events[len(watch)]):
-            if end_at_rest:
+            if phase.end_at_rest:
                 return t, state, True
             raise ModelValidityError(
                 f"surge speed fell to {U_MIN_M_S} m/s at t = {t:.1f} s: the ship has stopped, and "
@@ -135,5 +161,5 @@ def run_phase(model, trajectory, t0, state0, t_end, u_c, command_rad, gear, watc
         if stop is not None and len(sol.t_events[len(watch) + 1]):
             return t, state, True
         if ramping and sol.status == 1:
-            state[6] = command_rad  # the gear stops exactly at the command
+            state[6] = command  # the gear stops exactly at the command
     return t, state, False

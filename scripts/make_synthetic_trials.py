@@ -2,11 +2,11 @@
 
     .venv/bin/python scripts/make_synthetic_trials.py
 """
-from maneuverlib.datafiles import data_dir
-from maneuverlib.synthetic import circle_record, write, zigzag_record
+from maneuverlib import data_path
+from maneuverlib.course.synthetic import circle_record, write, zigzag_record
 
 if __name__ == "__main__":
-    folder = data_dir() / "trials"
+    folder = data_path("trials")
     folder.mkdir(exist_ok=True)
     for name, make in (("synthetic_circle_35_port.csv", circle_record),
                        ("synthetic_zigzag_10_10.csv", zigzag_record)):

@@ -1,12 +1,13 @@
-"""The ABS model's physics (MODEL.md sections 3-5)."""
+"""The ABS model's physics (docs/model.md §3-5)."""
 import math
 
+import independent_abs
 import numpy as np
 import pytest
 
-from maneuverlib import abs_model
+from maneuverlib import KNOT_M_S, abs_model
 from maneuverlib.abs_model import ModelValidityError, hull_forces, hull_forces_prime, prepare
-from maneuverlib.ship import KNOT_M_S, load_ship, modified
+from maneuverlib.ship import load_ship, modified
 
 SHIP = load_ship()
 UC = 15 * KNOT_M_S
@@ -61,12 +62,33 @@ def test_single_screw_constants_break_the_symmetry():
     assert not np.allclose(a[1:3], -b[1:3])
 
 
-def test_dimensional_forces_scale_with_dynamic_pressure():
-    u, v, r, delta = 6.0, 0.4, -0.002, 0.3
-    x, y, n = hull_forces(SHIP, u, v, r, delta, UC)
-    xp, yp, np_ = hull_forces_prime(SHIP.derivatives, v / u, r * SHIP.L_m / u, delta, UC / u)
-    q = 0.5 * SHIP.rho_kg_m3 * SHIP.L_m**2 * u**2
-    assert (x, y, n) == (pytest.approx(xp * q), pytest.approx(yp * q), pytest.approx(np_ * q * SHIP.L_m))
+def test_single_screw_force_at_self_propulsion_matches_a_hand_calculation():
+    # At u = u_c = 15 kn, v = r = delta = 0 only Ys and Ns remain:
+    # (rho/2) L^2 u^2 = 512.5 * 349.87^2 * (15 * 1852/3600)^2 = 3.73566e9 N,
+    # Y = Ys q = 0.000063 * 3.73566e9 = 235.35 kN, N = Ns q L = -0.000033 * 3.73566e9 * 349.87 = -43.13 MN m.
+    x, y, n = hull_forces(SHIP, UC, 0.0, 0.0, 0.0, UC)
+    assert x == pytest.approx(0.0, abs=1e-6)
+    assert y == pytest.approx(235.35e3, rel=1e-4)
+    assert n == pytest.approx(-43.13e6, rel=1e-3)
+
+
+def test_accelerations_agree_with_an_independent_implementation():
+    rng = np.random.default_rng(11)
+    d = independent_abs.derivatives_of(SHIP)
+    for _ in range(40):
+        u = UC * rng.uniform(0.3, 1.3)  # eta from 0.8 to 3.3: sets 1 and 2
+        v, r, delta = rng.normal(0, 0.15 * u), rng.normal(0, 0.5 * u / SHIP.L_m), rng.uniform(-0.6, 0.6)
+        expected = independent_abs.eom(d, SHIP.L_m, SHIP.rho_kg_m3, SHIP.m_prime, SHIP.Iz_prime,
+                                       u, v, r, delta, UC)
+        np.testing.assert_allclose(abs_model.accelerations(SHIP, u, v, r, delta, UC), expected,
+                                   rtol=1e-10, atol=1e-15)
+
+
+def test_astern_propeller_sets_agree_with_an_independent_implementation():
+    d = independent_abs.derivatives_of(SHIP)
+    for eta in (-3.0, -1.0, -0.5, 0.0):  # sets 3 and 4 of a crash stop
+        got = hull_forces_prime(SHIP.derivatives, 0.05, 0.1, 0.2, eta)
+        np.testing.assert_allclose(got, independent_abs.prime_forces(d, 0.05, 0.1, 0.2, eta), rtol=1e-12)
 
 
 def test_positive_rudder_gives_port_yaw_moment():

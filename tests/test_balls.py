@@ -1,4 +1,4 @@
-"""Exercises 1-2: the balls against closed forms and MODEL.md section 1."""
+"""Exercises 1-2: the balls against closed forms and docs/model.md §1."""
 import math
 
 import numpy as np
@@ -9,7 +9,7 @@ from maneuverlib import balls
 
 def test_terminal_speed_matches_model_spec():
     result = balls.drop()
-    assert result.terminal_speed_m_s == pytest.approx(8.38, abs=0.005)  # MODEL.md section 1
+    assert result.terminal_speed_m_s == pytest.approx(8.38, abs=0.005)  # docs/model.md §1
 
 
 def test_fall_time_matches_closed_form():
@@ -23,14 +23,14 @@ def test_fall_time_matches_closed_form():
 def test_range_without_drag_matches_closed_form():
     result = balls.throw(drag=False)
     assert result.range_m == pytest.approx(balls.range_without_drag(60 / 3.6, 45, 1.5, 9.81), rel=1e-9)
-    assert result.range_m == pytest.approx(29.74, abs=0.005)  # MODEL.md section 1
+    assert result.range_m == pytest.approx(29.74, abs=0.005)  # docs/model.md §1
     assert result.apex_m == pytest.approx(1.5 + (60 / 3.6 * math.sin(math.pi / 4))**2 / (2 * 9.81), rel=1e-9)
 
 
 def test_range_with_drag_matches_guide():
     result = balls.throw(drag=True)
     assert 15.6 < result.range_m < 15.7  # the guide: about 15.7 m
-    assert result.range_m == pytest.approx(15.65, abs=0.005)  # MODEL.md section 1, 4 digits
+    assert result.range_m == pytest.approx(15.65, abs=0.005)  # docs/model.md §1, 4 digits
 
 
 def test_range_with_drag_is_converged():

@@ -7,7 +7,6 @@ plot changed to what the library computes. Without Chromium the tests skip - exc
 """
 import json
 import os
-import re
 import shutil
 import signal
 import socket
@@ -79,7 +78,7 @@ def lab(tmp_path):
                JUPYTERLAB_SETTINGS_DIR=str(home / ".jupyter" / "lab" / "user-settings"))
     env.pop("MPLBACKEND", None)
     port = _free_port()
-    log = open(tmp_path / "lab.log", "w")
+    log = open(tmp_path / "lab.log", "w")  # noqa: SIM115 - the server writes to it until it is killed
     process = subprocess.Popen(
         [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root", f"--port={port}",
          "--ServerApp.ip=127.0.0.1", f"--IdentityProvider.token={TOKEN}",

@@ -14,7 +14,7 @@ def run(*args):
 def test_help_lists_every_subcommand():
     out = run("--help")
     assert out.returncode == 0
-    for name in ("drop", "throw", "run", "circle", "zigzag", "criteria", "bench", "student"):
+    for name in ("drop", "throw", "run", "circle", "zigzag", "criteria", "student", "report"):
         assert name in out.stdout
 
 
@@ -50,7 +50,7 @@ def test_circle_json_matches_the_library_and_negative_rudder_turns_to_starboard(
     from maneuverlib import circle_test
     port = json.loads(run("circle", "--json").stdout)
     starboard = json.loads(run("circle", "--rudder-deg=-35", "--json").stdout)
-    assert CIRCLE_KEYS <= set(port)
+    assert set(port) >= CIRCLE_KEYS
     assert port["advance_m"] == pytest.approx(circle_test().metrics["advance_m"], rel=1e-9)
     assert port["turn_side"] == "port" and starboard["turn_side"] == "starboard"
     assert starboard["steady_yaw_rate_deg_s"] > 0 > port["steady_yaw_rate_deg_s"]
@@ -66,14 +66,14 @@ def test_circle_instant_rudder_and_options():
 
 def test_zigzag_json_has_the_metrics():
     out = json.loads(run("zigzag", "--rudder-deg", "20", "--heading-deg", "20", "--json").stdout)
-    assert ZIGZAG_KEYS <= set(out)
+    assert set(out) >= ZIGZAG_KEYS
     assert out["overshoots_deg"][0] == pytest.approx(20.3, rel=0.01)
 
 
-def test_criteria_json_lists_every_criterion_with_verdict():
+def test_criteria_json_lists_every_criterion_with_its_result():
     rows = json.loads(run("criteria", "--json").stdout)
-    assert len(rows) == 7 and all(r["verdict"] == "pass" for r in rows)
-    assert {"criterion", "value", "limit", "verdict"} <= set(rows[0])
+    assert len(rows) == 7 and all(r["result"] == "pass" for r in rows)
+    assert {"criterion", "value", "limit", "result"} <= set(rows[0])
 
 
 def test_run_json_gives_the_final_state(tmp_path):

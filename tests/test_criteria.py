@@ -1,4 +1,4 @@
-"""The IMO criteria (MODEL.md section 9)."""
+"""The IMO criteria (docs/model.md §9)."""
 import pytest
 
 from maneuverlib import criteria, imo_criteria
@@ -12,12 +12,14 @@ def test_overshoot_limits_follow_l_over_v(l_over_v, first, second):
 
 
 def test_vlcc_passes_every_criterion_and_the_table_is_complete():
-    table, results = imo_criteria()
+    assessment = imo_criteria()
+    table, results = assessment.table, assessment.trials
+    assert assessment.passed and all(c.passed for c in assessment.criteria)
     assert list(table.index) == [
         "turning: advance", "turning: tactical diameter", "initial turning: track to 10 deg heading change",
         "yaw checking: 10/10 first overshoot", "yaw checking: 10/10 second overshoot",
         "yaw checking: 20/20 first overshoot", "stopping: track reach"]
-    assert (table["verdict"] == "pass").all()
+    assert (table["result"] == "pass").all()
     assert table.loc["yaw checking: 10/10 first overshoot", "limit"] == 20.0   # L/V = 45 s >= 30 s
     assert table.loc["yaw checking: 10/10 second overshoot", "limit"] == 40.0
     assert table.loc["turning: advance", "limit"] == 4.5
@@ -28,5 +30,5 @@ def test_vlcc_passes_every_criterion_and_the_table_is_complete():
 def test_a_failing_value_is_reported_as_fail():
     found = criteria.judge(100.0, 5.0, circle={"advance_m": 460.0, "tactical_diameter_m": 400.0})
     table = criteria.criteria_table(found)
-    assert table.loc["turning: advance", "verdict"] == "FAIL"
-    assert table.loc["turning: tactical diameter", "verdict"] == "pass"
+    assert table.loc["turning: advance", "result"] == "FAIL"
+    assert table.loc["turning: tactical diameter", "result"] == "pass"

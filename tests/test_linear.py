@@ -1,12 +1,11 @@
-"""The linear model (MODEL.md section 8) against the data and against the nonlinear model."""
-import math
+"""The linear model (docs/model.md §8) against the data and against the nonlinear model."""
 
 import numpy as np
 import pytest
 
-from maneuverlib import linear
+from maneuverlib import KNOT_M_S, linear
 from maneuverlib.abs_model import prepare
-from maneuverlib.ship import KNOT_M_S, load_ship
+from maneuverlib.ship import load_ship
 
 SHIP = load_ship()
 
@@ -18,7 +17,8 @@ def test_stability_index_is_negative_for_the_vlcc():
 
 
 def test_one_eigenvalue_is_unstable_and_they_scale_with_speed():
-    prime, real = linear.eigenvalues(SHIP)
+    eig = linear.eigenvalues(SHIP)
+    prime, real = eig.prime, eig.per_second
     assert prime[0] < 0 < prime[1]
     np.testing.assert_allclose(real, prime * 15 * KNOT_M_S / SHIP.L_m)
 
@@ -39,7 +39,7 @@ def test_nomoto_constants_are_consistent_with_the_matrices():
     lin = linear.linear_model(SHIP)
     assert nm.T1_prime * nm.T2_prime == pytest.approx(np.linalg.det(lin.M) / linear.stability_index(SHIP))
     # 1/T1 and 1/T2 are minus the eigenvalues
-    prime, _ = linear.eigenvalues(SHIP)
+    prime = linear.eigenvalues(SHIP).prime
     np.testing.assert_allclose(sorted([-1 / nm.T1_prime, -1 / nm.T2_prime]), sorted(prime.real), rtol=1e-9)
     steady = -np.linalg.solve(lin.D, lin.b)
     assert nm.K_prime == pytest.approx(steady[1])

@@ -1,13 +1,11 @@
-"""The trials against MODEL.md section 7, and their independence of sampling and tolerance."""
+"""The trials against docs/model.md §7, and their independence of sampling and tolerance."""
 import math
 
 import numpy as np
 import pytest
 
-from maneuverlib import ModelValidityError, circle_test, initial_turning_test, straight_run, zigzag_test
-from maneuverlib.maneuvers import neutral_rudder
-from maneuverlib.rudder import SteeringGear
-from maneuverlib.ship import load_ship, modified
+from maneuverlib import circle_test, initial_turning_test, neutral_rudder, straight_run, zigzag_test
+from maneuverlib.ship import load_ship
 
 SHIP = load_ship()
 L = SHIP.L_m
@@ -25,7 +23,7 @@ def zigzag_10():
 
 def test_spontaneous_port_turn_after_1000_s_matches_model_spec():
     result = straight_run(speed_kn=15, rudder_deg=0, duration_s=1000)
-    assert result.metrics["r_deg_s"] == pytest.approx(-0.25, rel=0.05)  # MODEL.md section 7
+    assert result.metrics["r_deg_s"] == pytest.approx(-0.25, rel=0.05)  # docs/model.md §7
 
 
 def test_port_circle_matches_model_spec(port_circle):
@@ -34,12 +32,13 @@ def test_port_circle_matches_model_spec(port_circle):
     assert m["tactical_diameter_m"] / L == pytest.approx(3.57, rel=0.01)
     assert m["steady_speed_ratio"] == pytest.approx(0.47, abs=0.01)
     assert abs(m["steady_drift_deg"]) == pytest.approx(18, abs=0.5)
-    assert m["turn_side"] == "port" and m["steady_yaw_rate_deg_s"] < 0
+    assert port_circle.turn_side == "port" and m["steady_yaw_rate_deg_s"] < 0
 
 
 def test_starboard_circle_is_slightly_larger(port_circle):
-    starboard = circle_test(rudder_deg=-35).metrics
-    assert starboard["turn_side"] == "starboard" and starboard["steady_yaw_rate_deg_s"] > 0
+    starboard_turn = circle_test(rudder_deg=-35)
+    starboard = starboard_turn.metrics
+    assert starboard_turn.turn_side == "starboard" and starboard["steady_yaw_rate_deg_s"] > 0
     ratio = starboard["tactical_diameter_m"] / port_circle.metrics["tactical_diameter_m"]
     assert 1.0 < ratio < 1.1
 
@@ -64,10 +63,9 @@ def test_zigzag_timing_metrics_are_consistent(zigzag_10):
 
 
 def test_zigzag_reverses_exactly_at_the_check_heading(zigzag_10):
-    series = zigzag_10.series
     for k, t in enumerate(zigzag_10.metrics["reversal_times_s"]):
-        heading = zigzag_10.marks[f"reversal_{k + 1}"][3]
-        assert abs(heading) == pytest.approx(10.0, abs=1e-6)
+        mark = zigzag_10.marks[f"reversal_{k + 1}"]
+        assert mark.t_s == t and abs(mark.heading_deg) == pytest.approx(10.0, abs=1e-6)
 
 
 @pytest.mark.parametrize("trial, kwargs", [(circle_test, {}), (zigzag_test, {})])
@@ -91,14 +89,6 @@ def test_metrics_are_converged_in_solver_tolerance(trial):
             np.testing.assert_allclose(values, tights, rtol=1e-3, err_msg=key)
 
 
-def test_rudder_stops_exactly_at_the_command(port_circle):
-    rudder = port_circle.series["rudder_deg"]
-    assert rudder.max() == pytest.approx(35.0, abs=1e-12)
-    assert (rudder <= 35.0 + 1e-12).all()
-    ramp = rudder.loc[60.0:75.0]
-    assert np.diff(ramp.values) == pytest.approx(2.32, abs=1e-9)  # constant rate, sampled each second
-
-
 def test_instant_rudder_is_faster_than_a_slow_gear():
     instant = circle_test(rate_deg_s=None).metrics["advance_m"]
     slow = circle_test(rate_deg_s=1.0).metrics["advance_m"]
@@ -111,11 +101,6 @@ def test_instant_rudder_is_faster_than_a_slow_gear():
 def test_circle_rejects_bad_input_naming_the_parameter(kwargs, name):
     with pytest.raises(ValueError, match=name):
         circle_test(**kwargs)
-
-
-def test_rudder_limit_is_named_in_the_error():
-    with pytest.raises(ValueError, match="-35 and 35"):
-        SteeringGear().command_rad(36)
 
 
 def test_zigzag_rejects_starboard_first_and_bad_heading():
@@ -134,19 +119,11 @@ def test_initial_turning_distance_is_a_track_length():
 
 
 def test_neutral_rudder_keeps_a_straight_course():
-    rudder, u, v = neutral_rudder()
+    neutral = neutral_rudder()
+    rudder, u, v = neutral.rudder_deg, neutral.u_m_s, neutral.v_m_s
     assert -1.0 < rudder < -0.7
     run = straight_run(rudder_deg=rudder, start=(u, v, 0.0))
     assert abs(run.metrics["r_deg_s"]) < 1e-6
-
-
-def test_a_simulation_that_reaches_u_zero_stops_with_a_validity_error():
-    from maneuverlib.abs_model import prepare
-    from maneuverlib.simulate import Trajectory, run_phase
-    u_c = 15 * 1852 / 3600
-    start = np.array([u_c, 0, 0, 0, 0, 0, 0.0])
-    with pytest.raises(ModelValidityError, match="u > 0"):
-        run_phase(prepare(SHIP), Trajectory(), 0.0, start, 7200.0, -u_c, 0.0, SteeringGear(None))
 
 
 def test_crash_stop_ends_at_rest_with_a_track_reach():

@@ -13,10 +13,8 @@ EXPECTED = ["01_free_fall", "02_ball_path", "03_linear_model", "04_nonlinear_abs
             "m2_own_problem", "m3_report"]
 
 
-def test_course_notebooks_exist_in_order():
-    names = [p.stem for p in NOTEBOOKS]
-    for name in EXPECTED:
-        assert name in names
+def test_the_course_is_exactly_its_notebooks_in_order():
+    assert [p.stem for p in NOTEBOOKS] == EXPECTED
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
@@ -28,11 +26,29 @@ def test_notebook_has_no_outputs_or_execution_counts(path):
             assert cell.execution_count is None, f"{path.name} cell {index} holds an execution count"
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
-def test_notebook_checks_its_own_results(path):
+# A ship 5 % off in one derivative: a notebook whose asserts pin its numbers must stop.
+WRONG_SHIP = """
+import maneuverlib, maneuverlib.ship
+_right = maneuverlib.ship.load_ship
+def _wrong(path=None):
+    return maneuverlib.ship.modified(_right(path), scale={"Nv": 1.05})
+maneuverlib.ship.load_ship = maneuverlib.load_ship = _wrong
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["06_circle_test", "07_zigzag_test"])
+def test_notebook_asserts_fail_when_the_physics_is_wrong(name):
+    from nbclient import NotebookClient
+    from nbclient.exceptions import CellExecutionError
+    path = ROOT / "notebooks" / f"{name}.ipynb"
     nb = nbformat.read(path, as_version=4)
-    source = "\n".join(c.source for c in nb.cells if c.cell_type == "code")
-    assert "assert" in source, f"{path.name} asserts none of its key numbers"
+    nb.cells.insert(0, nbformat.v4.new_code_cell(WRONG_SHIP))
+    client = NotebookClient(nb, timeout=120, kernel_name="python3",
+                            resources={"metadata": {"path": str(path.parent)}})
+    with pytest.raises(CellExecutionError) as failure:
+        client.execute()
+    assert failure.value.ename == "AssertionError"
 
 
 def test_warning_in_a_notebook_output_fails_the_run(tmp_path):

@@ -3,7 +3,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from maneuverlib import records, synthetic
+from maneuverlib import records
+from maneuverlib.course import synthetic
 from maneuverlib.datafiles import data_dir
 
 TRIALS = data_dir() / "trials"
@@ -38,7 +39,6 @@ def test_circle_metrics_recovered_from_the_noisy_record(circle):
     for key in ("time_to_90_s", "time_to_180_s"):
         assert measured[key] == pytest.approx(clean[key], abs=2.0), key
     assert measured["execute_s"] == pytest.approx(60.0, abs=0.5)               # despite the rudder offset
-    assert measured["turn_side"] == "port"
 
 
 def test_zigzag_metrics_recovered_from_the_noisy_record(zigzag):

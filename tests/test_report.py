@@ -1,5 +1,5 @@
 """Assignment M3: `make report` builds a standalone HTML report without code cells."""
-from maneuverlib.report import build_report
+from maneuverlib.course.report import build_report
 
 
 def test_report_builds_html_without_code(tmp_path):

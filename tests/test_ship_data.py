@@ -1,10 +1,9 @@
 """The default ship file against the guide's listing, typed here independently of data/vlcc.toml."""
 import dataclasses
-import shutil
 
 import pytest
 
-from maneuverlib.ship import DERIVATIVE_NAMES, load_ship, modified, default_ship_path
+from maneuverlib.ship import DERIVATIVE_NAMES, default_ship_path, load_ship, modified
 
 # The guide, Exercise 4 (from ABS Guide for Vessel Maneuverability, Appendix 1, sec. 3.1).
 GUIDE = {
@@ -19,8 +18,8 @@ GUIDE = {
     "Nvr": -0.00495, "Nvp": -0.00005, "Nd": -0.00216, "Ndn": 0, "Nvn": 0.00138, "Nvvn": 0.0,
     "Ndr": -0.00072, "Nsn": -0.000033,
 }
-# MODEL.md section 7 (MARAD full-load tanker).
-PARTICULARS = {"L_m": 349.87, "B_m": 58.31, "m_prime": 0.0162, "Iz_prime": 0.001013, "xG_m": 0.0,
+# docs/model.md §7 (MARAD full-load tanker).
+PARTICULARS = {"L_m": 349.87, "B_m": 58.31, "m_prime": 0.0162, "Iz_prime": 0.001013,
                "rho_kg_m3": 1025.0, "approach_speed_kn": 15.0}
 
 

@@ -3,7 +3,8 @@ import math
 
 import pytest
 
-from maneuverlib import experiments, sideslip
+from maneuverlib import sideslip
+from maneuverlib import variants as experiments
 from maneuverlib.ship import load_ship
 
 # The guide's derivatives, typed independently of the data file.
@@ -11,7 +12,7 @@ A2, XVV, YS, YV, YVV = -0.000894, 0.00287, 0.000063, -0.011, -0.0398
 
 
 def hand_penalty(beta_deg):
-    """(a) and (b) of MODEL.md section 10 in the prime system, at eta = 1 (all 'n' terms vanish)."""
+    """(a) and (b) of docs/model.md §10 in the prime system, at eta = 1 (all 'n' terms vanish)."""
     t = math.tan(math.radians(beta_deg))      # v' = -tan(beta)
     vp = -t
     x_change = XVV * vp**2                     # X' at drift minus X' straight ahead (which is 0)

@@ -6,7 +6,7 @@ import pytest
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 
-from maneuverlib.student import BEGIN, END, build_student_edition, strip_solutions
+from maneuverlib.course.student import BEGIN, END, build_student_edition, strip_solutions
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9]*.ipynb"))  # the exercises (M1-M3 have none)

@@ -1,11 +1,11 @@
-"""Each self-check accepts the right implementation and names at least three typical mistakes."""
+"""Each self-check accepts a right answer written here, independently of the library, and names
+the typical mistakes made in it."""
 import math
 
-import numpy as np
+import independent_abs
 import pytest
 
-from maneuverlib import balls, check, criteria
-from maneuverlib.check import _abs_variant
+from maneuverlib.teach import selfcheck as check
 
 
 def free_fall_variants():
@@ -43,10 +43,14 @@ def ball_path_variants():
 CASES = {
     "free_fall_rhs": (check.free_fall_rhs, *free_fall_variants()),
     "ball_path_rhs": (check.ball_path_rhs, *ball_path_variants()),
-    "abs_eom": (check.abs_eom, _abs_variant(), [(_abs_variant(rigid_body=False), "rigid-body"),
-                                               (_abs_variant(cross_flow=False), "cross-flow"),
-                                               (_abs_variant(loading=False), "(eta - 1)"),
-                                               (_abs_variant(added_mass=False), "added masses")]),
+    "abs_eom": (check.abs_eom, independent_abs.abs_eom(),
+                [(independent_abs.abs_eom("no_rigid_body"), "rigid-body terms m v r"),
+                 (independent_abs.abs_eom("rigid_body_sign"), "-m u r"),
+                 (independent_abs.abs_eom("cross_flow"), "cross-flow"),
+                 (independent_abs.abs_eom("no_loading"), "(eta - 1)"),
+                 (independent_abs.abs_eom("one_set"), "set does not follow eta"),
+                 (independent_abs.abs_eom("no_added_mass"), "added masses"),
+                 (independent_abs.abs_eom("moment_length"), "one factor L")]),
     "stability_index": (check.stability_index, lambda d, m: d.Yv * d.Nr - d.Nv * (d.Yr - m),
                         [(lambda d, m: d.Yv * d.Nr - d.Nv * (d.Yr + m), "wrong sign"),
                          (lambda d, m: d.Yv * d.Nr - d.Nv * d.Yr, "missing"),
@@ -64,10 +68,13 @@ CASES = {
           "from the origin"),
          (lambda xe, ye, p, x, y: ((x - xe) * math.sin(p) + (y - ye) * math.cos(p),
                                    abs(-(x - xe) * math.cos(p) + (y - ye) * math.sin(p))), "swapped")]),
-    "first_overshoot_limit": (check.first_overshoot_limit, criteria.first_overshoot_limit_deg,
+    # MSC.137(76): 10 deg below L/V = 10 s, 20 deg from 30 s, 5 + L/(2V) between.
+    "first_overshoot_limit": (check.first_overshoot_limit,
+                              lambda x: 10.0 if x < 10 else 20.0 if x >= 30 else 5 + x / 2,
                               [(lambda x: 5 + 0.5 * x if x < 30 else 20.0, "below L/V = 10"),
                                (lambda x: 10.0 if x < 10 else 5 + 0.5 * x, "from L/V = 30"),
-                               (criteria.second_overshoot_limit_deg, "second-overshoot")]),
+                               (lambda x: 25.0 if x < 10 else 40.0 if x >= 30 else 17.5 + 0.75 * x,
+                                "second-overshoot")]),
 }
 
 
@@ -105,6 +112,3 @@ def test_an_unwritten_exercise_stops_with_not_implemented():
     with pytest.raises(NotImplementedError, match="free_fall_rhs is not written yet: Exercise: write zddot"):
         check.free_fall_rhs(placeholder)
 
-
-def test_reference_functions_pass_their_own_checks():
-    assert check.free_fall_rhs(balls.free_fall_rhs) and check.ball_path_rhs(balls.ball_path_rhs)

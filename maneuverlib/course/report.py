@@ -3,7 +3,7 @@ from pathlib import Path
 
 import nbformat
 
-from .datafiles import data_dir
+from .paths import notebooks_dir
 
 
 def build_report(out_dir, notebook=None, timeout_s=300):
@@ -11,7 +11,7 @@ def build_report(out_dir, notebook=None, timeout_s=300):
     from nbclient import NotebookClient
     from nbconvert import HTMLExporter
 
-    notebook = Path(notebook) if notebook else data_dir().parent / "notebooks" / "m3_report.ipynb"
+    notebook = Path(notebook) if notebook else notebooks_dir() / "m3_report.ipynb"
     nb = nbformat.read(notebook, as_version=4)
     NotebookClient(nb, timeout=timeout_s, kernel_name="python3",
                    resources={"metadata": {"path": str(notebook.parent)}}).execute()

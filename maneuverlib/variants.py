@@ -5,9 +5,8 @@ A variant is a name and the arguments of :func:`maneuverlib.ship.modified` (``sc
 """
 import pandas as pd
 
-from .abs_model import ModelValidityError
 from .maneuvers import circle_test, zigzag_test
-from .ship import DERIVATIVE_NAMES, load_ship, modified
+from .ship import DERIVATIVE_NAMES, modified, ship_or_default
 
 # The key numbers of each trial that a comparison table shows.
 TRIAL_METRICS = ("advance_L", "tactical_diameter_L", "steady_speed_ratio", "overshoot_1_deg",
@@ -56,7 +55,7 @@ def compare_variants(variants, ship=None, progress=None, trials=None):
     ``progress(k, n)`` is called after each variant (for a progress bar). If ``trials`` is a dict,
     it receives name -> (circle result, zig-zag result) of every variant that ran (for plots).
     """
-    ship = ship if ship is not None else load_ship()
+    ship = ship_or_default(ship)
     rows = []
     for k, (name, changes, meaning) in enumerate(variants):
         row = {"variant": name, "what it shows": meaning, "note": ""}
@@ -66,9 +65,9 @@ def compare_variants(variants, ship=None, progress=None, trials=None):
             row.update(trial_metrics(variant, circle, zigzag))
             if trials is not None:
                 trials[name] = (circle, zigzag)
-        except (ModelValidityError, ValueError, RuntimeError) as error:
+        except (ValueError, RuntimeError) as error:  # ModelValidityError is a ValueError
             row.update({key: float("nan") for key in TRIAL_METRICS})
-            row["note"] = str(error).split(";")[0]
+            row["note"] = str(error)
         rows.append(row)
         if progress:
             progress(k + 1, len(variants))
@@ -83,7 +82,7 @@ def sensitivity(ship=None, names=DERIVATIVE_NAMES, step=0.1, progress=None):
     """Return a DataFrame of percent changes of tactical diameter and first 10/10 overshoot when
     each named derivative is scaled by (1 + step) and (1 - step). Zero-valued derivatives are skipped.
     """
-    ship = ship if ship is not None else load_ship()
+    ship = ship_or_default(ship)
     base = trial_metrics(ship)
     active = [n for n in names if getattr(ship.derivatives, n) != 0.0]
     rows, total = [], 2 * len(active)
@@ -92,9 +91,10 @@ def sensitivity(ship=None, names=DERIVATIVE_NAMES, step=0.1, progress=None):
         for sign, label in ((1, "+"), (-1, "-")):
             try:
                 m = trial_metrics(modified(ship, scale={name: 1 + sign * step}))
-                row[f"tactical_diameter {label}10 %"] = 100 * (m["tactical_diameter_L"] / base["tactical_diameter_L"] - 1)
+                row[f"tactical_diameter {label}10 %"] = 100 * (
+                    m["tactical_diameter_L"] / base["tactical_diameter_L"] - 1)
                 row[f"overshoot_1 {label}10 %"] = 100 * (m["overshoot_1_deg"] / base["overshoot_1_deg"] - 1)
-            except (ModelValidityError, ValueError, RuntimeError):
+            except (ValueError, RuntimeError):
                 row[f"tactical_diameter {label}10 %"] = row[f"overshoot_1 {label}10 %"] = float("nan")
             if progress:
                 progress(2 * k + (2 if sign < 0 else 1), total)

@@ -6,7 +6,6 @@ so a drag runs one simulation, not dozens. Errors (an impossible combination) ap
 message in the output area instead of a traceback.
 """
 import html
-import math
 import time
 
 import ipywidgets as widgets
@@ -14,12 +13,12 @@ import pandas as pd
 from IPython.display import display
 from matplotlib.figure import Figure
 
-from . import criteria, experiments, plots
-from .abs_model import ModelValidityError
-from .maneuvers import circle_test, straight_run, zigzag_test
-from .ship import DERIVATIVE_GROUPS, load_ship, modified
+from .. import criteria, plots, variants
+from ..maneuvers import circle_test, straight_run, zigzag_test
+from ..ship import DERIVATIVE_GROUPS, modified, ship_or_default
+from ..units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, knots_to_m_s
 
-EXPECTED_ERRORS = (ValueError, ModelValidityError, RuntimeError)
+EXPECTED_ERRORS = (ValueError, RuntimeError)  # ModelValidityError is a ValueError
 
 
 def _slider(description, value, low, high, step, unit, float_=True):
@@ -42,7 +41,7 @@ class Explorer:
     figsize = (7.5, 5.5)
 
     def __init__(self, ship, controls, name):
-        self.ship = ship if ship is not None else load_ship()
+        self.ship = ship_or_default(ship)
         self.controls = controls
         self.figure = Figure(figsize=self.figsize, dpi=80)
         self.plot = widgets.Output(layout=widgets.Layout(min_height="300px"))
@@ -100,7 +99,7 @@ def _table_html(rows, caption):
     return f"<table class='explorer-table'><caption><b>{html.escape(caption)}</b></caption>{body}</table>"
 
 
-def _verdict_html(found):
+def _criteria_html(found):
     """Return HTML lines of IMO criteria: value, limit and pass/fail."""
     lines = []
     for c in found:
@@ -117,7 +116,7 @@ class RunExplorer(Explorer):
 
     def __init__(self, ship=None):
         super().__init__(ship, {
-            "rudder_deg": _slider("rudder (+ port)", 0.0, -35.0, 35.0, 0.5, "deg"),
+            "rudder_deg": _slider("rudder (+ port)", 0.0, -MAX_RUDDER_DEG, MAX_RUDDER_DEG, 0.5, "deg"),
             "speed_kn": _slider("command speed", 15.0, 4.0, 20.0, 0.5, "kn"),
             "duration_s": _slider("duration", 1000, 100, 3000, 100, "s", float_=False),
         }, "ABS model: run with a fixed rudder")
@@ -144,9 +143,9 @@ class CircleExplorer(Explorer):
 
     def __init__(self, ship=None):
         super().__init__(ship, {
-            "rudder_deg": _slider("rudder angle", 35.0, 5.0, 35.0, 1.0, "deg"),
+            "rudder_deg": _slider("rudder angle", MAX_RUDDER_DEG, 5.0, MAX_RUDDER_DEG, 1.0, "deg"),
             "speed_kn": _slider("approach speed", 15.0, 4.0, 20.0, 0.5, "kn"),
-            "rate_deg_s": _slider("rudder rate", 2.32, 0.5, 10.0, 0.01, "deg/s"),
+            "rate_deg_s": _slider("rudder rate", DEFAULT_RUDDER_RATE_DEG_S, 0.5, 10.0, 0.01, "deg/s"),
             "instant": widgets.Checkbox(value=False, description="instantaneous rudder"),
             "execute_s": _slider("execute time", 60.0, 0.0, 300.0, 10.0, "s"),
             "side": widgets.ToggleButtons(options=["port", "starboard"], value="port", description="turn to"),
@@ -170,9 +169,9 @@ class CircleExplorer(Explorer):
         rows += [("time to 90° [s]", f"{m['time_to_90_s']:.1f}"),
                  ("steady speed ratio", f"{m['steady_speed_ratio']:.3f}"),
                  ("steady drift [deg]", f"{m['steady_drift_deg']:.2f}")]
-        found = criteria.judge(L, speed_kn * 1852 / 3600, circle=m)
-        note = "" if rudder_deg == 35 else "<div><small>(IMO judges the 35° circle)</small></div>"
-        return _table_html(rows, "turning circle") + "<br>" + _verdict_html(found) + note
+        found = criteria.judge(L, knots_to_m_s(speed_kn), circle=m)
+        note = "" if rudder_deg == MAX_RUDDER_DEG else "<div><small>(IMO judges the 35° circle)</small></div>"
+        return _table_html(rows, "turning circle") + "<br>" + _criteria_html(found) + note
 
 
 class ZigzagExplorer(Explorer):
@@ -185,7 +184,7 @@ class ZigzagExplorer(Explorer):
             "rudder_deg": _slider("rudder angle", 10.0, 5.0, 30.0, 1.0, "deg"),
             "heading_deg": _slider("check heading", 10.0, 5.0, 30.0, 1.0, "deg"),
             "speed_kn": _slider("approach speed", 15.0, 4.0, 20.0, 0.5, "kn"),
-            "rate_deg_s": _slider("rudder rate", 2.32, 0.5, 10.0, 0.01, "deg/s"),
+            "rate_deg_s": _slider("rudder rate", DEFAULT_RUDDER_RATE_DEG_S, 0.5, 10.0, 0.01, "deg/s"),
         }, "Zig-zag explorer")
 
     def draw(self, figure, rudder_deg, heading_deg, speed_kn, rate_deg_s):
@@ -195,14 +194,14 @@ class ZigzagExplorer(Explorer):
         plots.zigzag(result, ax)
         ax.set_title(f"{rudder_deg:g}/{heading_deg:g} zig-zag at {speed_kn:g} kn")
         figure.tight_layout()
-        m, L, V = result.metrics, self.ship.L_m, speed_kn * 1852 / 3600
+        m, L, V = result.metrics, self.ship.L_m, knots_to_m_s(speed_kn)
         rows = [(f"overshoot {k} [deg]", f"{x:.2f}") for k, x in enumerate(m["overshoots_deg"], 1)]
         rows += [("initial turning time [s]", f"{m['initial_turning_time_s']:.1f}"),
                  ("period [s]", f"{m['period_s']:.1f}"), ("L/V [s]", f"{L / V:.1f}")]
         if rudder_deg == heading_deg == 10:
-            verdict = _verdict_html(criteria.judge(L, V, zigzag_10=m))
+            verdict = _criteria_html(criteria.judge(L, V, zigzag_10=m))
         elif rudder_deg == heading_deg == 20:
-            verdict = _verdict_html(criteria.judge(L, V, zigzag_20=m))
+            verdict = _criteria_html(criteria.judge(L, V, zigzag_20=m))
         else:
             verdict = "<div><small>IMO yaw-checking criteria are set for the 10/10 and 20/20 tests.</small></div>"
         return _table_html(rows, "zig-zag") + "<br>" + verdict
@@ -214,9 +213,9 @@ class VariantExplorer(Explorer):
     figsize = (8.5, 4)
 
     def __init__(self, ship=None):
-        ship = ship if ship is not None else load_ship()
+        ship = ship_or_default(ship)
         self._default_circle = circle_test(ship, sample_s=2.0)
-        self._default = experiments.trial_metrics(ship, circle=self._default_circle)
+        self._default = variants.trial_metrics(ship, circle=self._default_circle)
         controls = {f"off_{group}": widgets.Checkbox(value=False, description=f"{group} off")
                     for group in DERIVATIVE_GROUPS if group != "added_mass"}
         controls["Nv_scale"] = _slider("scale Nv", 1.0, 0.5, 1.5, 0.05, "-")
@@ -229,7 +228,7 @@ class VariantExplorer(Explorer):
         scale.update(Nv=Nv_scale, Nr=Nr_scale, m_prime=mass_scale, Iz_prime=mass_scale)
         variant = modified(self.ship, scale=scale)
         circle = circle_test(variant, sample_s=2.0)
-        metrics = experiments.trial_metrics(variant, circle=circle)
+        metrics = variants.trial_metrics(variant, circle=circle)
         ax1, ax2 = figure.subplots(1, 2)
         plots.track(self._default_circle.series, ax=ax1, label="default", color="gray")
         plots.track(circle.series, ax=ax1, label="variant")

@@ -1,8 +1,16 @@
-"""Trial metrics from positions and headings - shared by the simulator and by measured records.
+"""Trial geometry from positions and headings - shared by the simulator and by measured records.
 
 Angles in radians, positions in metres (x0 north, y0 east), as everywhere inside the library.
 """
 import math
+
+
+def along_across(x_e, y_e, psi_e, x, y):
+    """Return (along, across) in m: the offset of point (x, y) from the execute point (x_e, y_e),
+    along the heading psi_e and across it (positive to starboard of that heading)."""
+    dx, dy = x - x_e, y - y_e
+    c, s = math.cos(psi_e), math.sin(psi_e)
+    return dx * c + dy * s, -dx * s + dy * c
 
 
 def turning_geometry(x_e, y_e, psi_e, x_90, y_90, x_180, y_180, turn):
@@ -12,13 +20,12 @@ def turning_geometry(x_e, y_e, psi_e, x_90, y_90, x_180, y_180, turn):
     Advance is measured along the approach heading; transfer and tactical diameter across it,
     positive towards the side of the turn.
     """
-    along, across = math.cos(psi_e), math.sin(psi_e)
-    dx90, dy90 = x_90 - x_e, y_90 - y_e
-    dx180, dy180 = x_180 - x_e, y_180 - y_e
+    advance, across_90 = along_across(x_e, y_e, psi_e, x_90, y_90)
+    _, across_180 = along_across(x_e, y_e, psi_e, x_180, y_180)
     return {
-        "advance_m": dx90 * along + dy90 * across,
-        "transfer_m": turn * (-dx90 * across + dy90 * along),
-        "tactical_diameter_m": turn * (-dx180 * across + dy180 * along),
+        "advance_m": advance,
+        "transfer_m": turn * across_90,
+        "tactical_diameter_m": turn * across_180,
     }
 
 

@@ -1,21 +1,22 @@
 """Self-checks a student runs after writing an exercise's function.
 
-Each check evaluates the student's function and the reference at a few states, prints a short
-verdict, and returns a :class:`Verdict` (truthy when it passed). On a mismatch it compares the
-answer with typical mistakes and names the one it recognises, instead of a bare traceback.
+Each check evaluates the student's function and the library's reference at a few states, prints
+a one-line message, and returns a :class:`CheckResult` (truthy when it passed). On a mismatch it
+compares the answer with typical mistakes and names the one it recognises, instead of a bare
+traceback. The references are the library's own functions, so a fix to the model reaches the checks.
 """
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from . import balls
-
-G = 9.81
+from .. import balls, criteria, geometry, linear, sideslip
+from ..abs_model import accelerations, force_scale, hull_forces, mass_matrix
+from ..ship import DERIVATIVE_GROUPS, DERIVATIVE_NAMES, modified, ship_or_default
 
 
 @dataclass(frozen=True)
-class Verdict:
+class CheckResult:
     """The outcome of a check: passed, a one-line message, and the recognised mistake (if any)."""
 
     passed: bool
@@ -39,24 +40,24 @@ def _evaluate(func, cases):
 
 
 def _compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, describe=None):
-    """Run student and reference at cases; recognise a mistake; print and return a Verdict."""
+    """Run student and reference at cases; recognise a mistake; print and return a CheckResult."""
     try:
         got = _evaluate(student, cases)
     except NotImplementedError as error:
         # Stop the notebook here, with the placeholder's own instructions.
         raise NotImplementedError(f"{name} is not written yet: {error}") from None
     except Exception as error:  # a student's bug: report it readably
-        verdict = Verdict(False, f"{name}: calling your function raised "
+        result = CheckResult(False, f"{name}: calling your function raised "
                                  f"{type(error).__name__}: {error}")
-        print("✗ " + verdict.message)
-        return verdict
+        print("✗ " + result.message)
+        return result
     expected = _evaluate(reference, cases)
     bad = [k for k, (a, b) in enumerate(zip(got, expected))
            if a.shape != b.shape or not np.allclose(a, b, rtol=rtol, atol=atol)]
     if not bad:
-        verdict = Verdict(True, f"{name}: matches the reference at all {len(cases)} test states. Well done!")
-        print("✓ " + verdict.message)
-        return verdict
+        result = CheckResult(True, f"{name}: matches the reference at all {len(cases)} test states. Well done!")
+        print("✓ " + result.message)
+        return result
     for description, wrong in mistakes:
         try:
             wrong_out = _evaluate(wrong, cases)
@@ -64,15 +65,15 @@ def _compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, de
             continue
         if all(a.shape == b.shape and np.allclose(a, b, rtol=rtol, atol=atol)
                for a, b in zip(got, wrong_out)):
-            verdict = Verdict(False, f"{name}: looks like {description}.", mistake=description)
-            print("✗ " + verdict.message)
-            return verdict
+            result = CheckResult(False, f"{name}: looks like {description}.", mistake=description)
+            print("✗ " + result.message)
+            return result
     k = bad[0]
     where = describe(cases[k]) if describe else f"test state {k}"
-    verdict = Verdict(False, f"{name}: differs from the reference at {where}: expected "
+    result = CheckResult(False, f"{name}: differs from the reference at {where}: expected "
                              f"{np.round(expected[k], 6).tolist()}, got {np.round(got[k], 6).tolist()}.")
-    print("✗ " + verdict.message)
-    return verdict
+    print("✗ " + result.message)
+    return result
 
 
 def _drop_cases():
@@ -144,9 +145,8 @@ def ball_path_rhs(student):
 
 def _abs_cases(ship, count=12, seed=7):
     """Return argument tuples (t, [u, v, r], ship, u_c, delta) spread over the model's range."""
-    from .ship import KNOT_M_S
     rng = np.random.default_rng(seed)
-    u_c = ship.approach_speed_kn * KNOT_M_S
+    u_c = ship.approach_speed_m_s
     cases = [(0.0, np.array([u_c, 0.0, 0.0]), ship, u_c, 0.0)]  # self-propulsion, rudder amidships
     for k in range(count):
         u = u_c * rng.uniform(0.35, 1.15)  # eta from about 0.9 to 2.9: sets 1 and 2
@@ -157,57 +157,73 @@ def _abs_cases(ship, count=12, seed=7):
     return cases
 
 
-def _abs_variant(rigid_body=True, cross_flow=True, loading=True, sets=True, added_mass=True,
-                 moment_length=True):
-    """Return an abs_eom with one typical mistake switched on (for recognising it)."""
-    from .abs_model import coefficient_set
+def _solve(ship, forces):
+    """Return [u_dot, v_dot, r_dot] for total forces (X, Y, N) through the library's mass matrix."""
+    return np.linalg.solve(mass_matrix(ship), forces)
 
+
+# Every derivative that is not a propeller-loading term (for rebuilding the loading terms alone).
+_NOT_LOADING = tuple(n for n in DERIVATIVE_NAMES if n not in DERIVATIVE_GROUPS["propeller_loading"])
+
+
+def _abs_mistake(kind):
+    """Return an abs_eom with one typical mistake, built from the library's own force terms."""
     def f(t, eta_state, ship, u_c, delta):
-        u, v, r = eta_state[:3]
-        d, L = ship.derivatives, ship.L_m
-        vp, rp, eta = v / u, r * L / u, u_c / u
-        e = eta - 1.0 if loading else 0.0
-        i = coefficient_set(eta) if sets else 1
-        x = (d.a[i] + d.b[i] * eta + d.c[i] * eta**2 + d.Xvr * vp * rp + d.Xvv * vp**2
-             + d.Xrr * rp**2 + d.Xdd * delta**2 + d.Xvvn * vp**2 * e + d.Xddnn * delta**2 * e**2)
-        yvr = vp * abs(rp) if cross_flow else abs(vp) * rp
-        nvr = abs(vp) * rp if cross_flow else vp * abs(rp)
-        y = (d.Ys + d.Yv * vp + d.Yr * rp + d.Yvv * vp * abs(vp) + d.Yvr * yvr + d.Yd * delta
-             + d.Ydr * abs(delta) * rp
-             + (d.Ysn + d.Yvn * vp + d.Yrn * rp + d.Yvvn * vp * abs(vp) + d.Ydn * delta) * e)
-        n = (d.Ns + d.Nv * vp + d.Nr * rp + d.Nvv * vp * abs(vp) + d.Nrr * rp * abs(rp) + d.Nvr * nvr
-             + d.Nd * delta + d.Ndr * abs(delta) * rp
-             + (d.Nsn + d.Nvn * vp + d.Nrn * rp + d.Nvvn * vp * abs(vp) + d.Ndn * delta) * e)
-        k = 0.5 * ship.rho_kg_m3
-        q = k * L**2 * u**2
-        m, iz = k * L**3 * ship.m_prime, k * L**5 * ship.Iz_prime
-        scale = 1.0 if added_mass else 0.0
-        M = np.array([[m - scale * k * L**3 * d.Xup, 0, 0],
-                      [0, m - scale * k * L**3 * d.Yvp, -scale * k * L**4 * d.Yrp],
-                      [0, -scale * k * L**4 * d.Nvp, iz - scale * k * L**5 * d.Nrp]])
-        rb = 1.0 if rigid_body else 0.0
-        rhs = [x * q + rb * m * v * r, y * q - rb * m * u * r, n * q * (L if moment_length else 1.0)]
-        return np.linalg.solve(M, rhs)
+        u, v, r = (float(x) for x in eta_state[:3])
+        x_h, y_h, n_h = hull_forces(ship, u, v, r, delta, u_c)
+        # The rigid-body terms are what the mass matrix times the accelerations holds beyond the hull.
+        total = mass_matrix(ship) @ np.asarray(accelerations(ship, u, v, r, delta, u_c))
+        x_rb, y_rb = total[0] - x_h, total[1] - y_h
+        if kind == "no_rigid_body":
+            return _solve(ship, [x_h, y_h, n_h])
+        if kind == "rigid_body_sign":  # +m u r in sway instead of -m u r
+            return _solve(ship, [x_h + x_rb, y_h - y_rb, n_h])
+        if kind == "moment_length":
+            return _solve(ship, [x_h + x_rb, y_h + y_rb, n_h / ship.L_m])
+        if kind == "no_added_mass":
+            return accelerations(modified(ship, scale={"added_mass": 0.0}), u, v, r, delta, u_c)
+        if kind == "one_set":  # the set of 0 <= eta < 2 used for every eta
+            d = ship.derivatives
+            one = modified(ship, values={"a": d.a[1], "b": d.b[1], "c": d.c[1]})
+            return accelerations(one, u, v, r, delta, u_c)
+        if kind == "no_loading_factor":
+            # The loading terms without (eta - 1): those terms at eta = 2 (e = 1, where only they
+            # remain once everything else is off) added to the ship without them.
+            others = modified(ship, scale={"propeller_loading": 0.0})
+            only = modified(ship, scale={name: 0.0 for name in _NOT_LOADING},
+                            values={"a": 0.0, "b": 0.0, "c": 0.0})
+            base = hull_forces(others, u, v, r, delta, u_c)
+            loading = hull_forces(only, u, v, r, delta, 2.0 * u)
+            return _solve(ship, [base[0] + loading[0] + x_rb, base[1] + loading[1] + y_rb,
+                                 base[2] + loading[2]])
+        if kind == "cross_flow_swapped":
+            # Yvr with |v'| r' and Nvr with v'|r'|: the library's force plus the difference.
+            d, q = ship.derivatives, force_scale(ship, u)
+            vp, rp = v / u, r * ship.L_m / u
+            swap = abs(vp) * rp - vp * abs(rp)
+            return _solve(ship, [x_h + x_rb, y_h + y_rb + d.Yvr * swap * q,
+                                 n_h - d.Nvr * swap * q * ship.L_m])
+        raise ValueError(f"unknown mistake {kind!r}")
     return f
 
 
 def abs_eom(student, ship=None):
     """Check a student's abs_eom(t, [u, v, r], ship, u_c, delta) -> [u_dot, v_dot, r_dot]."""
-    from .abs_model import accelerations
-    from .ship import load_ship
-    ship = ship if ship is not None else load_ship()
+    ship = ship_or_default(ship)
     mistakes = [
         ("the rigid-body terms m v r (surge) and -m u r (sway) of the equations of motion are missing",
-         _abs_variant(rigid_body=False)),
+         _abs_mistake("no_rigid_body")),
+        ("the rigid-body sway term has the wrong sign: the sway equation has -m u r on the right",
+         _abs_mistake("rigid_body_sign")),
         ("the cross-flow pairing is swapped: Yvr multiplies v'|r'| and Nvr multiplies |v'| r'",
-         _abs_variant(cross_flow=False)),
+         _abs_mistake("cross_flow_swapped")),
         ("the propeller-loading terms (names ending in n) do not carry the factor (eta - 1)",
-         _abs_variant(loading=False)),
+         _abs_mistake("no_loading_factor")),
         ("the thrust-resistance set does not follow eta (set 1 for eta >= 2, set 2 for 0 <= eta < 2)",
-         _abs_variant(sets=False)),
+         _abs_mistake("one_set")),
         ("the added masses (Xup, Yvp, Yrp, Nvp, Nrp) are missing from the mass matrix",
-         _abs_variant(added_mass=False)),
-        ("the yaw moment lacks one factor L: N = (rho/2) L^3 u^2 N'", _abs_variant(moment_length=False)),
+         _abs_mistake("no_added_mass")),
+        ("the yaw moment lacks one factor L: N = (rho/2) L^3 u^2 N'", _abs_mistake("moment_length")),
     ]
 
     def reference(t, eta_state, ship_, u_c, delta):
@@ -219,15 +235,11 @@ def abs_eom(student, ship=None):
 
 def stability_index(student):
     """Check a student's stability_index(d, m_prime) -> C = Yv Nr - Nv (Yr - m')."""
-    from .ship import load_ship, modified
-    ship = load_ship()
+    ship = ship_or_default(None)
     ships = [ship, modified(ship, scale={"Nv": 0.5}), modified(ship, scale={"Yr": 2.0, "Nr": 1.5}),
              modified(ship, scale={"m_prime": 1.3, "Yv": 0.8})]
     cases = [(s.derivatives, s.m_prime) for s in ships]
-
-    def reference(d, m):
-        return d.Yv * d.Nr - d.Nv * (d.Yr - m)
-
+    reference = linear.stability_index_prime
     mistakes = [
         ("the mass enters with the wrong sign: the sway-yaw coupling term is (Yr - m'), not (Yr + m')",
          lambda d, m: d.Yv * d.Nr - d.Nv * (d.Yr + m)),
@@ -243,10 +255,7 @@ def stability_index(student):
 def path_drag(student):
     """Check a student's path_drag(X, Y, u, v) -> the hull force component against the velocity."""
     cases = [(-1.0e5, 2.0e6, 7.0, -1.8), (3.0e5, -4.0e6, 6.0, 1.5), (0.0, 1.0e6, 5.0, -0.5), (-2.0e5, 0.0, 8.0, 0.0)]
-
-    def reference(X, Y, u, v):
-        return -(X * u + Y * v) / math.hypot(u, v)
-
+    reference = sideslip.path_drag
     mistakes = [
         ("the sign is flipped: the drag is the force *against* the velocity, -(X u + Y v)/V",
          lambda X, Y, u, v: (X * u + Y * v) / math.hypot(u, v)),
@@ -266,8 +275,8 @@ def advance_and_transfer(student):
              (-500.0, 200.0, math.radians(-100), -400.0, -900.0), (10.0, 0.0, math.radians(180), -990.0, 420.0)]
 
     def reference(x_e, y_e, psi_e, x_90, y_90):
-        dx, dy = x_90 - x_e, y_90 - y_e
-        return dx * math.cos(psi_e) + dy * math.sin(psi_e), abs(-dx * math.sin(psi_e) + dy * math.cos(psi_e))
+        advance, across = geometry.along_across(x_e, y_e, psi_e, x_90, y_90)
+        return advance, abs(across)
 
     def unrotated(x_e, y_e, psi_e, x_90, y_90):
         return x_90 - x_e, abs(y_90 - y_e)
@@ -290,7 +299,6 @@ def advance_and_transfer(student):
 
 def first_overshoot_limit(student):
     """Check a student's first_overshoot_limit(l_over_v_s) -> the IMO 10/10 first-overshoot limit (deg)."""
-    from .criteria import first_overshoot_limit_deg
     cases = [(4.0,), (9.99,), (10.0,), (18.0,), (29.9,), (30.0,), (45.3,)]
     mistakes = [
         ("below L/V = 10 s the limit is a constant 10 deg", lambda x: 5 + 0.5 * x if x < 30 else 20.0),
@@ -299,5 +307,5 @@ def first_overshoot_limit(student):
          lambda x: 25.0 if x < 10 else 40.0 if x >= 30 else 17.5 + 0.75 * x),
         ("the middle range is 5 + 0.5 L/V deg", lambda x: 10.0 if x < 10 else 20.0 if x >= 30 else 0.5 * x),
     ]
-    return _compare("first_overshoot_limit", student, first_overshoot_limit_deg, cases, mistakes,
+    return _compare("first_overshoot_limit", student, criteria.first_overshoot_limit_deg, cases, mistakes,
                     describe=lambda c: f"L/V = {c[0]} s")

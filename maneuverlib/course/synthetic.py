@@ -10,9 +10,9 @@ import math
 import numpy as np
 import pandas as pd
 
-from .maneuvers import circle_test, zigzag_test
-from .records import to_lat_lon
-from .ship import KNOT_M_S
+from ..maneuvers import circle_test, zigzag_test
+from ..records import to_lat_lon
+from ..units import m_s_to_knots
 
 HEADER = ("# SYNTHETIC trial record made by the course's simulator (maneuverlib.synthetic), not a "
           "measurement.\n# {what}\n# Imperfections added: GNSS noise sigma {gnss} m, heading noise "
@@ -52,7 +52,7 @@ def make_record(series, heading0_deg, seed, gnss_sigma_m=1.5, heading_sigma_deg=
         record["lat_deg"], record["lon_deg"] = lat, lon
     record["heading_deg"] = heading.to_numpy()
     record["rudder_deg"] = rudder.to_numpy()
-    record["speed_kn"] = (series["speed_m_s"] / KNOT_M_S).to_numpy()
+    record["speed_kn"] = m_s_to_knots(series["speed_m_s"]).to_numpy()
     start, length = dropout
     keep = ~((record["time_s"] > start) & (record["time_s"] <= start + length))
     return record[keep].reset_index(drop=True)

@@ -2,7 +2,8 @@
 import matplotlib.pyplot as plt
 import pytest
 
-from maneuverlib import circle_test, widgets
+from maneuverlib import circle_test
+from maneuverlib.teach import explorers as widgets
 
 
 @pytest.mark.parametrize("cls", [widgets.RunExplorer, widgets.CircleExplorer, widgets.ZigzagExplorer,

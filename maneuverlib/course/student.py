@@ -15,7 +15,7 @@ from pathlib import Path
 
 import nbformat
 
-from .datafiles import data_dir
+from .paths import notebooks_dir as default_notebooks_dir
 
 BEGIN = "### BEGIN SOLUTION"
 END = "### END SOLUTION"
@@ -66,7 +66,7 @@ def student_notebook(nb):
 
 def build_student_edition(out_dir, notebooks_dir=None):
     """Write the student edition of every notebook with exercises to out_dir; return the paths."""
-    notebooks_dir = Path(notebooks_dir) if notebooks_dir else data_dir().parent / "notebooks"
+    notebooks_dir = Path(notebooks_dir) if notebooks_dir else default_notebooks_dir()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []

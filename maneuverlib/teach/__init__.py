@@ -1,0 +1,1 @@
+"""Teaching aids: the self-checks students run after an exercise, and the instructors' explorers."""
