@@ -51,57 +51,91 @@ def track(series, ax=None, L_m=None, B_m=None, outline_every_s=None, label=None,
     return ax
 
 
+def first_lap(result):
+    """Return the series of a circle test up to execute plus one full turn (360 deg of heading change)."""
+    s = result.series
+    execute = result.marks["execute"]
+    turned = (s["heading_deg"] - execute.heading_deg).abs()
+    after = s.index >= execute.t_s
+    beyond = np.flatnonzero(after & (turned.to_numpy() >= 360.0))
+    return s if len(beyond) == 0 else s.iloc[:beyond[0] + 1]
+
+
+def steady_circle(result):
+    """Return (east, north) of the centre and the diameter (m) of the steady turn at a circle's end."""
+    last = result.series.iloc[-1]
+    u, v, r = last["u_m_s"], last["v_m_s"], math.radians(last["r_deg_s"])
+    course = math.radians(last["heading_deg"]) + math.atan2(v, u)  # direction of the velocity
+    radius = math.hypot(u, v) / abs(r)
+    towards = course + math.copysign(math.pi / 2, r)  # the centre lies on the side the ship turns to
+    return (last["y0_m"] + radius * math.sin(towards), last["x0_m"] + radius * math.cos(towards)), 2 * radius
+
+
 def circle_marks(result, ax):
-    """Mark execute, advance, transfer and tactical diameter of a circle test on a track Axes."""
+    """Mark execute, advance, transfer, tactical and steady diameters of a circle test; return the Axes.
+
+    Advance and transfer are drawn to the 90 deg point, the tactical diameter from the approach line
+    to the 180 deg point, and the steady turning circle (dashed) around the centre of the final turn.
+    """
     m, marks = result.metrics, result.marks
     execute, at_90, at_180 = marks["execute"], marks["turned_90"], marks["turned_180"]
-    xe, ye = execute.x0_m, execute.y0_m
-    x90, y90, x180, y180 = at_90.x0_m, at_90.y0_m, at_180.x0_m, at_180.y0_m
     psi = math.radians(execute.heading_deg)
     along = np.array([math.sin(psi), math.cos(psi)])  # (east, north) of the approach heading
-    side = 1.0 if result.turn_side == "starboard" else -1.0
-    across = side * np.array([math.cos(psi), -math.sin(psi)])
-    start = np.array([ye, xe])
+    start = np.array([execute.y0_m, execute.x0_m])
+    p90, p180 = np.array([at_90.y0_m, at_90.x0_m]), np.array([at_180.y0_m, at_180.x0_m])
     foot90 = start + m["advance_m"] * along
+    foot180 = start + float(np.dot(p180 - start, along)) * along  # the 180 deg point seen on the approach line
     ax.plot(*start, "ks", label="rudder execute")
     ax.annotate("", xy=foot90, xytext=start, arrowprops=dict(arrowstyle="<->", color="C2"))
     ax.text(*(start + 0.5 * m["advance_m"] * along), f"  advance\n  {m['advance_m']:.0f} m",
-            color="C2", va="center")
-    ax.annotate("", xy=(y90, x90), xytext=foot90, arrowprops=dict(arrowstyle="<->", color="C1"))
-    ax.text(*((foot90 + np.array([y90, x90])) / 2), f"transfer\n{m['transfer_m']:.0f} m",
-            color="C1", ha="center", va="bottom")
-    foot180 = start + m["tactical_diameter_m"] * across
-    ax.annotate("", xy=foot180, xytext=start, arrowprops=dict(arrowstyle="<->", color="C3"))
-    ax.text(*((start + foot180) / 2), f"tactical diameter {m['tactical_diameter_m']:.0f} m",
-            color="C3", ha="center", va="top")
-    ax.plot([y90], [x90], "o", color="C1", label="90° heading change")
-    ax.plot([y180], [x180], "o", color="C3", label="180° heading change")
+            color="C2", va="center", fontsize=10)
+    ax.annotate("", xy=p90, xytext=foot90, arrowprops=dict(arrowstyle="<->", color="C1"))
+    ax.text(*((foot90 + p90) / 2), f"transfer\n{m['transfer_m']:.0f} m",
+            color="C1", ha="center", va="bottom", fontsize=10)
+    ax.annotate("", xy=p180, xytext=foot180, arrowprops=dict(arrowstyle="<->", color="C3"))
+    ax.text(*((foot180 + p180) / 2), f"tactical diameter\n{m['tactical_diameter_m']:.0f} m",
+            color="C3", ha="center", va="top", fontsize=10)
+    (ce, cn), diameter = steady_circle(result)
+    angle = np.linspace(0, 2 * math.pi, 181)
+    ax.plot(ce + diameter / 2 * np.cos(angle), cn + diameter / 2 * np.sin(angle), color="C4", ls="--", lw=1.2,
+            label=f"steady turning circle, diameter {m['steady_turning_diameter_m']:.0f} m")
+    ax.plot([p90[0]], [p90[1]], "o", color="C1", label="90° heading change")
+    ax.plot([p180[0]], [p180[1]], "o", color="C3", label="180° heading change")
     return ax
 
 
 def zigzag(result, axes=None):
-    """Plot heading and rudder against time with reversals and overshoots marked; return the Axes."""
-    ax = _axes(axes, figsize=(10, 4))
+    """Plot heading change and rudder, both positive to port, with overshoot spans; return the Axes.
+
+    One sign convention for both curves (docs/model.md §2): a positive rudder turns the ship to
+    port, and the heading change to port is -(psi - psi0). Each overshoot is drawn as a vertical span
+    from the check heading to the heading's extreme; the legend sits outside the plotting area.
+    """
+    ax = _axes(axes, figsize=(11, 4.5))
     s = result.series
-    ax.plot(s.index, s["heading_deg"], label="heading change ψ [deg]")
-    ax.plot(s.index, s["rudder_deg"], "--", label="rudder angle δ [deg] (+ = port)")
+    psi0 = result.marks["execute"].heading_deg
+    ax.plot(s.index, -(s["heading_deg"] - psi0), color="C0", label="heading change (+ = port)")
+    ax.plot(s.index, s["rudder_deg"], "--", color="C1", label="rudder angle (+ = port)")
     check = result.settings["heading_deg"]
     for level in (check, -check):
-        ax.axhline(level, color="gray", lw=0.7, ls=":")
+        ax.axhline(level, color="gray", lw=0.8, ls=":")
+    ax.plot([], [], color="gray", lw=0.8, ls=":", label=f"check heading ±{check:g}°")
     for t in result.metrics["reversal_times_s"]:
         ax.axvline(t, color="gray", lw=0.5)
     for k, overshoot in enumerate(result.metrics["overshoots_deg"], start=1):
         mark = result.marks[f"extreme_{k}"]
-        t, heading = mark.t_s, mark.heading_deg
-        ax.plot(t, heading, "v" if heading < 0 else "^", color="C3")
-        ax.annotate(f"overshoot {k}: {overshoot:.1f}°", (t, heading), textcoords="offset points",
-                    xytext=(5, -14 if heading < 0 else 6), fontsize=8, color="C3")
+        t, to_port = mark.t_s, -(mark.heading_deg - psi0)
+        level = math.copysign(check, to_port)
+        ax.plot([t, t], [level, to_port], color="C3", lw=3, solid_capstyle="butt",
+                label="overshoot (beyond the check heading)" if k == 1 else None)
+        ax.annotate(f"{overshoot:.1f}°", (t, to_port), textcoords="offset points", ha="center",
+                    xytext=(0, 6 if to_port > 0 else -16), fontsize=10, color="C3")
     t1 = result.metrics["initial_turning_time_s"]
-    ax.annotate(f"initial turning time {t1:.0f} s", (t1, -check), textcoords="offset points",
-                xytext=(8, 12), fontsize=8)
+    ax.annotate(f"initial turning\ntime {t1:.0f} s", (t1, check), textcoords="offset points",
+                xytext=(8, -6), ha="left", va="top", fontsize=9)
     ax.set_xlabel("time t [s]")
-    ax.set_ylabel("angle [deg]")
-    ax.margins(y=0.15)
+    ax.set_ylabel("angle to port [deg]")
+    ax.margins(y=0.18)
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
     return ax

@@ -1,0 +1,131 @@
+"""Every document a tracked file names is in the repository, and every docs/model.md §N exists."""
+import json
+import re
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+MODEL_MD = ROOT / "docs" / "model.md"
+
+# A file name that a document only uses as an example, or that a test creates itself: (name, why).
+EXAMPLE_NAMES = {
+    "NN_topic.ipynb": "the naming pattern of a new notebook (CONTRIBUTING.md)",
+    "my_ship.toml": "the user's own copy of the ship file (README.md)",
+    "our_trial_2027.csv": "a record the student will add (notebook m1)",
+    "x.csv": "an example argument in a docstring (datafiles.py)",
+}
+# Documents that parallel branches add; the lead empties this set once they are merged.
+ADDED_BY_OTHER_BRANCHES = {"08_course_stability.ipynb"}
+
+# A path-like word ending in a document suffix, not part of a longer path, glob or URL.
+DOCUMENT = re.compile(r"(?<![\w./*-])((?:\.\./)*(?:[\w.-]+/)*[\w-][\w.-]*\.(?:md|ipynb|toml|csv|py|txt))(?![\w/])")
+SECTION_REF = re.compile(r"docs/model\.md\s*§\s*(\d+)")
+CREATED_BY_TEST = re.compile(r'tmp_path\s*/\s*"([^"]+)"')
+# Spelled in two pieces so that this file does not itself name them.
+FORBIDDEN = ["MODEL" + ".md", "../" + "shared", "/work/" + "shared"]
+
+
+def _tracked_files():
+    """Return the repository's tracked text files as {relative path: text}."""
+    try:
+        listing = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True)
+    except (OSError, subprocess.CalledProcessError):
+        pytest.skip("not a git checkout: the tracked files are unknown")
+    texts = {}
+    for name in listing.stdout.splitlines():
+        path = ROOT / name
+        if not path.is_file():
+            continue
+        try:
+            texts[name] = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            continue
+    return texts
+
+
+TRACKED = _tracked_files() if (ROOT / ".git").exists() else {}
+
+
+def model_sections():
+    """Return the section numbers of docs/model.md (its '## N. Title' headers)."""
+    return {int(n) for n in re.findall(r"^## (\d+)\. ", MODEL_MD.read_text(encoding="utf-8"), flags=re.M)}
+
+
+def dangling_documents(texts):
+    """Return [(file, name)] for each document name in texts that is not in the repository."""
+    basenames = {Path(name).name for name in [*TRACKED, *texts]}
+    missing = []
+    for file, text in texts.items():
+        created = set(CREATED_BY_TEST.findall(text))
+        for match in DOCUMENT.finditer(text):
+            ref = match.group(1)
+            name = Path(ref).name
+            if name in EXAMPLE_NAMES or name in created or name in ADDED_BY_OTHER_BRANCHES:
+                continue
+            if "/" in ref:
+                found = (ROOT / ref).exists() or ((ROOT / file).parent / ref).exists()
+            else:
+                found = name in basenames
+            if not found:
+                missing.append((file, ref))
+    return missing
+
+
+def dangling_sections(texts, sections):
+    """Return [(file, N)] for each 'docs/model.md §N' (or '§N' inside docs/model.md) with no section N."""
+    missing = []
+    for file, text in texts.items():
+        pattern = re.compile(r"§\s*(\d+)") if file == "docs/model.md" else SECTION_REF
+        missing += [(file, int(n)) for n in pattern.findall(text) if int(n) not in sections]
+    return missing
+
+
+def test_model_reference_has_sections_one_to_fourteen_in_order():
+    numbers = [int(n) for n in re.findall(r"^## (\d+)\. ", MODEL_MD.read_text(encoding="utf-8"), flags=re.M)]
+    assert numbers == list(range(1, 15))
+
+
+def test_no_tracked_file_names_a_document_that_is_not_in_the_repository():
+    assert TRACKED, "no tracked files found"
+    assert dangling_documents(TRACKED) == []
+
+
+def test_every_model_section_reference_points_at_an_existing_section():
+    assert dangling_sections(TRACKED, model_sections()) == []
+
+
+def test_the_course_cites_the_model_reference_from_notebooks_library_tests_and_data():
+    citing = {file.split("/")[0] for file, text in TRACKED.items() if SECTION_REF.search(text)}
+    assert {"notebooks", "maneuverlib", "tests", "data", "README.md"} <= citing
+
+
+@pytest.mark.parametrize("word", FORBIDDEN)
+def test_no_tracked_file_mentions_material_outside_the_repository(word):
+    assert [file for file, text in TRACKED.items() if word in text] == []
+
+
+def test_the_checks_catch_a_missing_document_and_a_missing_section():
+    texts = {"notebooks/x.ipynb": "see docs/model.md §15 and docs/nothere.md and 09_gone.ipynb",
+             "README.md": "[model](docs/model.md), data/vlcc.toml, 01_free_fall.ipynb, docs/model.md §5"}
+    assert dangling_documents(texts) == [("notebooks/x.ipynb", "docs/nothere.md"),
+                                         ("notebooks/x.ipynb", "09_gone.ipynb")]
+    assert dangling_sections(texts, model_sections()) == [("notebooks/x.ipynb", 15)]
+
+
+def test_markdown_links_in_notebooks_resolve():
+    link = re.compile(r"\]\(([^)#\s]+)(?:#[^)]*)?\)")
+    missing = []
+    for file, text in TRACKED.items():
+        if not file.endswith(".ipynb"):
+            continue
+        for cell in json.loads(text)["cells"]:
+            if cell["cell_type"] != "markdown":
+                continue
+            for target in link.findall("".join(cell["source"])):
+                if "://" in target or Path(target).name in ADDED_BY_OTHER_BRANCHES:
+                    continue
+                if not ((ROOT / file).parent / target).exists():
+                    missing.append((file, target))
+    assert missing == []
