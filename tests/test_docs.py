@@ -28,9 +28,10 @@ FORBIDDEN = ["MODEL" + ".md", "../" + "shared", "/work/" + "shared"]
 
 
 def _tracked_files():
-    """Return the repository's tracked text files as {relative path: text}."""
+    """Return the repository's text files (tracked, or new and not ignored) as {relative path: text}."""
     try:
-        listing = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True)
+        listing = subprocess.run(["git", "ls-files", "--cached", "--others", "--exclude-standard"], cwd=ROOT,
+                                 capture_output=True, text=True, check=True)
     except (OSError, subprocess.CalledProcessError):
         pytest.skip("not a git checkout: the tracked files are unknown")
     texts = {}
@@ -107,11 +108,12 @@ def test_no_tracked_file_mentions_material_outside_the_repository(word):
 
 
 def test_the_checks_catch_a_missing_document_and_a_missing_section():
-    texts = {"notebooks/x.ipynb": "see docs/model.md §15 and docs/nothere.md and 09_gone.ipynb",
+    gone_section, gone_doc, gone_notebook = "docs/model.md §" + "15", "docs/nothere" + ".md", "09_gone" + ".ipynb"
+    scratch = "notebooks/scratch" + ".ipynb"
+    texts = {scratch: f"see {gone_section} and {gone_doc} and {gone_notebook}",
              "README.md": "[model](docs/model.md), data/vlcc.toml, 01_free_fall.ipynb, docs/model.md §5"}
-    assert dangling_documents(texts) == [("notebooks/x.ipynb", "docs/nothere.md"),
-                                         ("notebooks/x.ipynb", "09_gone.ipynb")]
-    assert dangling_sections(texts, model_sections()) == [("notebooks/x.ipynb", 15)]
+    assert dangling_documents(texts) == [(scratch, gone_doc), (scratch, gone_notebook)]
+    assert dangling_sections(texts, model_sections()) == [(scratch, 15)]
 
 
 def test_markdown_links_in_notebooks_resolve():
@@ -129,3 +131,38 @@ def test_markdown_links_in_notebooks_resolve():
                 if not ((ROOT / file).parent / target).exists():
                     missing.append((file, target))
     assert missing == []
+
+
+COURSE = sorted((ROOT / "notebooks").glob("0[0-7]_*.ipynb"))
+
+
+def _markdown(path):
+    return ["".join(c["source"]) for c in json.loads(path.read_text(encoding="utf-8"))["cells"]
+            if c["cell_type"] == "markdown"]
+
+
+@pytest.mark.parametrize("path", COURSE, ids=lambda p: p.name)
+def test_course_notebook_headers_are_numbered_one_two_three(path):
+    headers = [line for text in _markdown(path) for line in text.splitlines() if line.startswith("## ")]
+    numbers = [int(m.group(1)) if (m := re.match(r"## (\d+)\. \S", h)) else None for h in headers]
+    assert numbers == list(range(1, len(headers) + 1)), headers
+
+
+@pytest.mark.parametrize("path", COURSE, ids=lambda p: p.name)
+def test_course_notebook_links_the_map_and_ends_with_references(path):
+    cells = _markdown(path)
+    assert cells[0].startswith("# ")
+    if path.stem != "00_course":
+        assert "[Course map](00_course.ipynb)" in cells[0] and "[Course map](00_course.ipynb)" in cells[-1]
+    last = cells[-1]
+    assert re.match(r"## \d+\. References", last)
+    for source in ["Guide for Vessel Maneuverability", "MSC.137(76)", "MSC/Circ.1053", "Nomoto", "Kuttenkeuler"]:
+        assert source in last, f"{path.name}: References lack {source}"
+
+
+def test_course_map_and_readme_list_every_notebook():
+    course_map = "\n".join(_markdown(ROOT / "notebooks" / "00_course.ipynb"))
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        assert path.stem == "00_course" or f"({path.name})" in course_map, f"00_course does not link {path.name}"
+        assert f"`{path.stem}`" in readme, f"README's table lacks {path.stem}"

@@ -8,7 +8,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
-EXPECTED = ["01_free_fall", "02_ball_path", "03_linear_model", "04_nonlinear_abs_model",
+EXPECTED = ["00_course", "01_free_fall", "02_ball_path", "03_linear_model", "04_nonlinear_abs_model",
             "05_sideslip_penalty", "06_circle_test", "07_zigzag_test", "m1_full_scale_trial",
             "m2_own_problem", "m3_report"]
 
