@@ -166,3 +166,9 @@ def test_course_map_and_readme_list_every_notebook():
     for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
         assert path.stem == "00_course" or f"({path.name})" in course_map, f"00_course does not link {path.name}"
         assert f"`{path.stem}`" in readme, f"README's table lacks {path.stem}"
+
+
+def test_no_figure_text_smaller_than_nine_points_in_notebooks_and_plots():
+    small = re.compile(r"fontsize=[0-8]\b|fontsize=\\?[\"'](?:small|x-small|xx-small)")
+    files = [*sorted((ROOT / "notebooks").glob("*.ipynb")), ROOT / "maneuverlib" / "plots.py"]
+    assert [p.name for p in files if small.search(p.read_text(encoding="utf-8"))] == []
