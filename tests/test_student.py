@@ -9,7 +9,8 @@ from nbclient.exceptions import CellExecutionError
 from maneuverlib.course.student import BEGIN, END, build_student_edition, strip_solutions
 
 ROOT = Path(__file__).resolve().parent.parent
-NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9]*.ipynb"))  # the exercises (M1-M3 have none)
+# the exercises (the course map 00_course and M1-M3 have none)
+NOTEBOOKS = [p for p in sorted((ROOT / "notebooks").glob("[0-9]*.ipynb")) if p.stem != "00_course"]
 
 
 def solution_lines(nb):
