@@ -21,7 +21,8 @@ ADDED_BY_OTHER_BRANCHES = {"08_course_stability.ipynb"}
 
 # A path-like word ending in a document suffix, not part of a longer path, glob or URL.
 DOCUMENT = re.compile(r"(?<![\w./*-])((?:\.\./)*(?:[\w.-]+/)*[\w-][\w.-]*\.(?:md|ipynb|toml|csv|py|txt))(?![\w/])")
-SECTION_REF = re.compile(r"docs/model\.md\s*§\s*(\d+)")
+# "docs/model.md §5", and both ends of "§3-5" or "§2 and 7"
+SECTION_REF = re.compile(r"docs/model\.md\s*§\s*(\d+)(?:\s*(?:-|and|,)\s*(\d+))?")
 CREATED_BY_TEST = re.compile(r'tmp_path\s*/\s*"([^"]+)"')
 # Spelled in two pieces so that this file does not itself name them.
 FORBIDDEN = ["MODEL" + ".md", "../" + "shared", "/work/" + "shared"]
@@ -78,8 +79,9 @@ def dangling_sections(texts, sections):
     """Return [(file, N)] for each 'docs/model.md §N' (or '§N' inside docs/model.md) with no section N."""
     missing = []
     for file, text in texts.items():
-        pattern = re.compile(r"§\s*(\d+)") if file == "docs/model.md" else SECTION_REF
-        missing += [(file, int(n)) for n in pattern.findall(text) if int(n) not in sections]
+        pattern = re.compile(r"§\s*(\d+)()") if file == "docs/model.md" else SECTION_REF
+        cited = [int(n) for pair in pattern.findall(text) for n in pair if n]
+        missing += [(file, n) for n in cited if n not in sections]
     return missing
 
 
@@ -109,11 +111,12 @@ def test_no_tracked_file_mentions_material_outside_the_repository(word):
 
 def test_the_checks_catch_a_missing_document_and_a_missing_section():
     gone_section, gone_doc, gone_notebook = "docs/model.md §" + "15", "docs/nothere" + ".md", "09_gone" + ".ipynb"
-    scratch = "notebooks/scratch" + ".ipynb"
+    scratch, module = "notebooks/scratch" + ".ipynb", "maneuverlib/scratch" + ".py"
     texts = {scratch: f"see {gone_section} and {gone_doc} and {gone_notebook}",
-             "README.md": "[model](docs/model.md), data/vlcc.toml, 01_free_fall.ipynb, docs/model.md §5"}
+             "README.md": "[model](docs/model.md), data/vlcc.toml, 01_free_fall.ipynb, docs/model.md §5",
+             module: "docs/model.md §3-" + "16"}
     assert dangling_documents(texts) == [(scratch, gone_doc), (scratch, gone_notebook)]
-    assert dangling_sections(texts, model_sections()) == [(scratch, 15)]
+    assert dangling_sections(texts, model_sections()) == [(scratch, 15), (module, 16)]
 
 
 def test_markdown_links_in_notebooks_resolve():
