@@ -23,8 +23,8 @@ def zigzag():
 
 
 def test_shipped_samples_are_labelled_synthetic_and_reproducible(tmp_path):
-    for name, make in (("synthetic_circle_35_port.csv", synthetic.circle_record),
-                       ("synthetic_zigzag_10_10.csv", synthetic.zigzag_record)):
+    assert sorted(p.name for p in TRIALS.glob("*.csv")) == sorted(synthetic.SHIPPED)
+    for name, make in synthetic.SHIPPED.items():
         shipped = (TRIALS / name).read_text()
         assert shipped.startswith("# SYNTHETIC")
         record, header, _ = make()
@@ -76,7 +76,7 @@ def test_heading_wrap_is_unwrapped_not_an_error():
     (lambda f: f.drop(columns=["heading_deg"]), "missing column.*heading_deg"),
     (lambda f: f.drop(columns=["north_m"]), r"missing column.*lat_deg \+ lon_deg"),
     (lambda f: f.assign(time_s=f["time_s"].where(f.index != 10, 5.0)), "time_s must increase"),
-    (lambda f: f[(f["time_s"] < 20) | (f["time_s"] > 30)], "gap of 12.0 s after t = 19.0 s"),
+    (lambda f: f[(f["time_s"] < 20) | (f["time_s"] > 30)], r"gap of 12.0 s after t = 19.0 s \(row 20\)"),
     (lambda f: f.astype({"east_m": object}).assign(east_m=["x"] + [0.0] * 59), "row 1.*'east_m'"),
 ])
 def test_bad_records_get_clear_errors(change, message):
