@@ -110,6 +110,42 @@ def cmd_report(args):
     print(build_report(args.out))
 
 
+def cmd_evaluate(args):
+    from . import plots, records
+    from .criteria import judge
+    evaluation = records.evaluate(args.record, args.trial, angle_deg=args.angle_deg, execute_s=args.execute_s,
+                                  length_m=args.length_m)
+    m = evaluation.metrics
+    values = {**m, "turn_side": evaluation.turn_side, "execute_found_by": evaluation.execute.how,
+              "smoothing_window_s": evaluation.record.smooth_s}
+    if args.length_m:
+        L = args.length_m
+        values.update({f"{k[:-2]}_L": v / L for k, v in m.items() if k.endswith("_m")})
+        speed = evaluation.speed_m_s
+        if "speed_kn" in evaluation.record.data and math.isfinite(speed) and speed > 0:
+            ten = args.trial == "zigzag" and evaluation.settings["heading_deg"] == 10 \
+                and len(m["overshoots_deg"]) >= 2
+            found = judge(L, speed, circle=m if args.trial == "circle" else None, zigzag_10=m if ten else None)
+            values["imo"] = [{"criterion": c.name, "value": c.value, "limit": c.limit, "unit": c.unit,
+                              "result": "pass" if c.passed else "FAIL"} for c in found]
+    if args.plot:
+        import matplotlib.pyplot as plt
+        figure = (plots.record_circle(evaluation).figure if args.trial == "circle"
+                  else plots.record_zigzag(evaluation, fit=records.fit_nomoto(evaluation.record,
+                                                                                 execute_s=m["execute_s"])))
+        figure.savefig(args.plot, dpi=120, bbox_inches="tight")
+        plt.close(figure)
+    if args.json:
+        clean = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in values.items()}
+        print(json.dumps(clean, indent=2))
+        return
+    imo = values.pop("imo", [])
+    _print({k: v for k, v in values.items() if not isinstance(v, str) or k == "turn_side"}, False,
+           f"{args.trial} record {args.record} (execute: {evaluation.execute.how})")
+    for c in imo:
+        print(f"  IMO {c['criterion']}: {c['value']:.3g} {c['unit']} (limit {c['limit']:.3g}) {c['result']}")
+
+
 def build_parser():
     """Return the argument parser with every subcommand."""
     parser = _Parser(prog="python -m maneuverlib",
@@ -155,6 +191,16 @@ def build_parser():
     rate_options(p)
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
     p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
+    p = add("evaluate", cmd_evaluate, "Assignment M1: evaluate a measured (or synthetic) trial record")
+    p.add_argument("record", metavar="RECORD.csv", help="the trial record (see docs/model.md §12)")
+    p.add_argument("--trial", choices=("circle", "zigzag"), required=True, help="the maneuver in the record")
+    p.add_argument("--angle-deg", type=_finite_float, default=None,
+                   help="commanded rudder angle in deg (zig-zag: rudder = check heading, e.g. 10 for 10/10); "
+                        "default: read from the record")
+    p.add_argument("--length-m", type=_finite_float, default=None,
+                   help="ship (or model) length in m: lengths also in L, and the IMO verdict if speed_kn is recorded")
+    p.add_argument("--execute-s", type=_finite_float, default=None, help="execute time in s (default: detected)")
+    p.add_argument("--plot", metavar="OUT.png", help="write the diagnostic figure")
     p = sub.add_parser("student", help="write the student edition of the notebooks")
     p.add_argument("--out", default="build/student", help="output folder (default build/student)")
     p.set_defaults(func=cmd_student)

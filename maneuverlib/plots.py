@@ -105,3 +105,68 @@ def zigzag(result, axes=None):
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     return ax
+
+
+def record_circle(evaluation, ax=None):
+    """Plot a turning-circle record as it was read: raw and smoothed track, execute, approach line,
+    90 and 180 deg points and the advance, transfer and tactical-diameter arrows; return the Axes."""
+    ax = _axes(ax, figsize=(7, 7))
+    d = evaluation.record.data
+    ax.plot(d["raw_east_m"], d["raw_north_m"], ".", ms=2, color="0.6", label="recorded positions")
+    track(d, ax=ax, label="smoothed track", color="C0")
+    execute = evaluation.marks["execute"]
+    psi = math.radians(execute.heading_deg)
+    reach = 1.2 * max(evaluation.metrics["advance_m"], evaluation.metrics["tactical_diameter_m"])
+    ax.plot([execute.y0_m - 0.3 * reach * math.sin(psi), execute.y0_m + reach * math.sin(psi)],
+            [execute.x0_m - 0.3 * reach * math.cos(psi), execute.x0_m + reach * math.cos(psi)],
+            ":", color="k", lw=0.8, label=f"approach heading {execute.heading_deg % 360:.1f}°")
+    circle_marks(evaluation, ax)
+    ax.set_xlabel("east [m]")
+    ax.set_ylabel("north [m]")
+    ax.set_title(f"Turning circle to {evaluation.turn_side}, execute at {execute.t_s:.1f} s")
+    ax.legend(loc="best", fontsize=9)
+    return ax
+
+
+def record_zigzag(evaluation, fit=None, fig=None):
+    """Plot a zig-zag record as it was read: heading change and rudder, raw and smoothed, both
+    "positive to port", with the execute, the reversals and each overshoot as a span beyond the
+    check heading; with a NomotoFit its heading is drawn too. Return the Figure."""
+    if fig is None:
+        fig = plt.figure(figsize=(10, 6))
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    d = evaluation.record.data
+    m, marks = evaluation.metrics, evaluation.marks
+    psi0 = marks["execute"].heading_deg
+    t = d.index.to_numpy()
+    top.plot(t, -(d["raw_heading_deg"] - psi0), ".", ms=2, color="0.6", label="heading change, recorded")
+    top.plot(t, -(d["heading_deg"] - psi0), color="C0", label="heading change (+ = port), smoothed")
+    if fit is not None:
+        top.plot(fit.heading_fit.index, -(fit.heading_fit - psi0), "--", color="C4",
+                 label=f"Nomoto fit: K = {fit.K_per_s:.3g} 1/s, T = {fit.T_s:.3g} s")
+    check = evaluation.settings["heading_deg"]
+    for level in (check, -check):
+        top.axhline(level, color="gray", lw=0.7, ls=":")
+    for k in range(1, len(m["overshoots_deg"]) + 1):
+        extreme = marks[f"extreme_{k}"]
+        value = -(extreme.heading_deg - psi0)
+        level = math.copysign(check, value)
+        top.vlines(extreme.t_s, level, value, color="C3", lw=3, alpha=0.7,
+                   label="overshoot" if k == 1 else None)
+        top.annotate(f"{m['overshoots_deg'][k - 1]:.1f}°", (extreme.t_s, value), textcoords="offset points",
+                     xytext=(6, -12 if value < 0 else 4), fontsize=9, color="C3")
+    bottom.plot(t, d["raw_rudder_deg"], ".", ms=2, color="0.6", label="rudder angle, recorded")
+    bottom.plot(t, d["rudder_deg"], color="C1", label="rudder angle (+ = port), smoothed")
+    for ax in (top, bottom):
+        ax.axvline(m["execute_s"], color="k", lw=1, label="execute" if ax is top else None)
+        for k, tr in enumerate(m["reversal_times_s"]):
+            ax.axvline(m["execute_s"] + tr, color="gray", lw=0.6, ls="--",
+                       label="reversal" if (k == 0 and ax is top) else None)
+        ax.set_ylabel("angle to port [deg]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
+    bottom.set_xlabel("time t [s]")
+    top.set_title(f"Zig-zag {check:g}/{check:g}, first rudder to {evaluation.turn_side}, "
+                  f"execute at {m['execute_s']:.1f} s")
+    fig.tight_layout()
+    return fig
