@@ -38,7 +38,9 @@ def test_evaluate_zigzag_model_record_with_given_angle_and_plot(capsys, tmp_path
                 "--length-m", 3.5, "--plot", figure)
     assert len(out["overshoots_deg"]) == 3
     assert out["overshoots_deg"][0] == pytest.approx(16.65, abs=0.3)
-    assert [c["result"] for c in out["imo"]] == ["pass", "pass"]
+    # IMO's limits depend on L/V, which is not Froude-invariant: the model's L/V = 4.5 s (the ship's 45 s)
+    # puts it under the strictest limit, so a model record is judged, and fails, as a short ship
+    assert out["imo"][0]["limit"] == 10.0 and out["imo"][0]["result"] == "FAIL"
     assert figure.stat().st_size > 10_000
 
 
