@@ -286,20 +286,20 @@ def _check_lat_lon(frame, source):
 
 def _check_time_unit(t, north, east, frame, source):
     """Raise RecordError when time_s looks like tenths of a second or milliseconds."""
-    hint = None
+    found = None
     if "speed_kn" in frame and (t[-1] - t[0]) > 0:
-        logged = knots_to_m_s(float(np.median(frame["speed_kn"])))
+        logged = knots_to_m_s(float(np.mean(frame["speed_kn"])))
         track = np.sum(np.hypot(np.diff(north), np.diff(east))) / (t[-1] - t[0])
         ratio = logged / track if track > 0 else float("nan")
         for factor, unit in ((10.0, "tenths of a second"), (1000.0, "milliseconds")):
             if 0.6 * factor < ratio < 1.6 * factor:
-                hint = (f"the track gives {track:.3g} m/s but speed_kn says {logged:.3g} m/s "
-                        f"({ratio:.0f} times more)")
+                found = (factor, unit, f"the track gives {track:.3g} m/s but speed_kn says {logged:.3g} m/s "
+                                       f"({ratio:.0f} times more)")
                 break
     elif np.median(np.diff(t)) >= 20:
-        unit, factor = "milliseconds", 1000.0
-        hint = f"the samples are {np.median(np.diff(t)):g} apart"
-    if hint:
+        found = (1000.0, "milliseconds", f"the samples are {np.median(np.diff(t)):g} apart")
+    if found:
+        factor, unit, hint = found
         raise RecordError(f"{source}: column 'time_s' looks like {unit} ({hint}); divide it by {factor:g} "
                           "to get seconds")
 

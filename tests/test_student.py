@@ -9,7 +9,8 @@ from nbclient.exceptions import CellExecutionError
 from maneuverlib.course.student import BEGIN, END, build_student_edition, strip_solutions
 
 ROOT = Path(__file__).resolve().parent.parent
-NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9]*.ipynb"))  # the exercises (M1-M3 have none)
+# the exercises, and M1's own-record and hours-spent regions (M2-M3 have none yet)
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9]*.ipynb")) + [ROOT / "notebooks" / "m1_full_scale_trial.ipynb"]
 
 
 def solution_lines(nb):

@@ -65,7 +65,7 @@ def circle_record(seed=1):
     what = ("35 deg port turning circle at 15 kn, rudder executed at t = 60 s, approach heading 20 deg; "
             "GNSS latitude/longitude.")
     header = HEADER.format(what=what, gnss=1.5, hdg=0.3, offset=0.5, drop=4, drop_at=300)
-    return record, header, trial.metrics
+    return record, header, {**trial.metrics, "execute_s": 60.0}
 
 
 def zigzag_record(seed=2):
@@ -76,7 +76,7 @@ def zigzag_record(seed=2):
     what = ("10/10 zig-zag at 15 kn (first rudder to port), rudder executed at t = 30 s after a straight "
             "approach, approach heading 350 deg; local north/east metres.")
     header = HEADER.format(what=what, gnss=1.5, hdg=0.3, offset=0.5, drop=4, drop_at=300)
-    return record, header, trial.metrics
+    return record, header, {**trial.metrics, "execute_s": 30.0}
 
 
 def write(path, record, header):
