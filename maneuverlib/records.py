@@ -271,7 +271,7 @@ def _check_lat_lon(frame, source):
     """Raise RecordError when latitudes or longitudes are out of range or look swapped."""
     lat, lon = frame["lat_deg"].to_numpy(), frame["lon_deg"].to_numpy()
     bad_lat = np.flatnonzero(np.abs(lat) > 90)
-    if len(bad_lat) and np.all(np.abs(lon) <= 90) and np.all(np.abs(lat) <= 180):
+    if np.mean(np.abs(lat) > 90) > 0.5 and np.all(np.abs(lon) <= 90) and np.all(np.abs(lat) <= 180):
         k = bad_lat[0]
         raise RecordError(f"{source}: row {k + 1}, column 'lat_deg': {lat[k]} is outside -90 to 90 deg while "
                           "every lon_deg is inside it: lat_deg and lon_deg look swapped")
@@ -509,9 +509,12 @@ def _execute(record, trial, angle_deg, execute_s):
     if not t[0] <= execute_s < t[-1]:
         raise RecordError(f"{record.source}: execute_s = {execute_s:g} s is outside the record "
                           f"({t[0]:g} to {t[-1]:g} s)")
-    has_rudder = "rudder_deg" in record.data
-    before = _interp(record, execute_s, "rudder_deg") if has_rudder else float("nan")
-    after = float(record.data["rudder_deg"].iloc[-1]) if has_rudder else float("nan")
+    if "rudder_deg" not in record.data:
+        return Execute(execute_s, float("nan"), float("nan"), "given")
+    before = _interp(record, execute_s, "rudder_deg")
+    # the angle the rudder goes to: its largest excursion within three windows after the execute
+    soon = record.data["rudder_deg"].loc[execute_s: execute_s + 3 * record.smooth_s].to_numpy()
+    after = float(soon[np.argmax(np.abs(soon - before))]) if len(soon) else before
     return Execute(execute_s, before, after, "given")
 
 

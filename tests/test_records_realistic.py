@@ -73,6 +73,14 @@ def test_given_execute_and_angle_are_used_and_checked():
         records.evaluate_circle(record, angle_deg=20)
 
 
+def test_given_execute_of_a_zigzag_takes_the_first_rudder_side_from_just_after_it():
+    record = records.read_record(TRIALS / "synthetic_zigzag_10_10_starboard_drift.csv")
+    given = records.evaluate_zigzag(record, execute_s=240.0)
+    assert given.turn_side == "starboard"
+    assert given.execute.rudder_to_deg == pytest.approx(-9.5, abs=0.3)
+    assert given.metrics["overshoots_deg"][0] == pytest.approx(16.65, abs=0.3)
+
+
 def _froude_copy(frame, scale):
     copy = frame.copy()
     copy["time_s"] /= math.sqrt(scale)
@@ -216,7 +224,7 @@ BAD = {
     "inf": (lambda f: f.assign(heading_deg=f["heading_deg"].where(f.index != 12, np.inf)),
             "row 13, column 'heading_deg': inf is not a finite number"),
     "latitude": (lambda f: f.assign(lat_deg=f["lat_deg"].where(f.index != 4, 97.7)),
-                 "row 5, column 'lat_deg': 97.7 is outside -90 to 90 deg"),
+                 "row 5, column 'lat_deg': 97.7 is outside -90 to 90 deg$"),
     "longitude": (lambda f: f.assign(lon_deg=f["lon_deg"] + 170),
                   r"row 1, column 'lon_deg': 181.9.* is outside -180 to 180 deg"),
     "swapped by range": (lambda f: _swap(f).assign(lon_deg=f["lat_deg"], lat_deg=f["lon_deg"] + 100),
