@@ -372,12 +372,16 @@ def _rudder_levels(record, trial, angle_deg):
     """Return (held level in deg as recorded, centre in deg) of the maneuver's rudder."""
     d = record.data
     rudder = d["rudder_deg"].to_numpy()
-    n = len(rudder)
     if trial == "circle":
-        held = float(np.median(rudder[n - max(3, n // 4):]))  # the angle the turn ends on
+        # the angle the turn is held at: the rudder's large excursions (it may return to midships
+        # at the end of the record), on the side where most of them are
+        top = float(np.percentile(np.abs(rudder), 99))
+        large = rudder[np.abs(rudder) >= 0.8 * top]
+        side = 1.0 if np.sum(large > 0) >= np.sum(large < 0) else -1.0
+        held = float(np.median(large[np.sign(large) == side])) if top > 0 else 0.0
         centre = 0.0
         if angle_deg is not None and abs(abs(held) - abs(angle_deg)) > max(3.0, 0.15 * abs(angle_deg)):
-            raise RecordError(f"{record.source}: the rudder is held at {held:.1f} deg at the end of the record, "
+            raise RecordError(f"{record.source}: the rudder is held at {held:.1f} deg in the turn, "
                               f"not at the commanded {angle_deg:g} deg")
         return held, centre
     hi, lo = np.percentile(rudder, [97, 3])

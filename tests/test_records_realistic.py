@@ -69,8 +69,16 @@ def test_given_execute_and_angle_are_used_and_checked():
     record = records.read_record(TRIALS / "synthetic_circle_35_port.csv")
     given = records.evaluate_circle(record, execute_s=60.0, angle_deg=35)
     assert given.execute.how == "given" and given.metrics["execute_s"] == 60.0
-    with pytest.raises(records.RecordError, match="held at 35.5 deg .* not at the commanded 20 deg"):
+    with pytest.raises(records.RecordError, match="held at 35.5 deg in the turn, not at the commanded 20 deg"):
         records.evaluate_circle(record, angle_deg=20)
+
+
+def test_rudder_back_to_midships_at_the_end_does_not_move_the_execute():
+    frame = pd.read_csv(TRIALS / "synthetic_circle_35_port.csv", comment="#")
+    frame.loc[frame["time_s"] > 780, "rudder_deg"] = 0.5
+    evaluation = records.evaluate(records.clean_record(frame), "circle")
+    assert evaluation.metrics["execute_s"] == pytest.approx(60.0, abs=0.5)
+    assert evaluation.metrics["advance_m"] == pytest.approx(995.6, rel=0.01)
 
 
 def test_given_execute_of_a_zigzag_takes_the_first_rudder_side_from_just_after_it():
