@@ -20,13 +20,15 @@ ROWS = 1_000_000
 
 
 def median_time(func, repeats=3):
-    """Return (median wall time in s, last result) of func() over repeats calls."""
-    times, result = [], None
+    """Return (median wall time in s, median CPU time of this process in s, last result) of func()
+    over repeats calls; on a shared machine the CPU time is the steadier number."""
+    wall, cpu, result = [], [], None
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         result = func()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), result
+        wall.append(time.perf_counter() - start)
+        cpu.append(time.process_time() - start_cpu)
+    return statistics.median(wall), statistics.median(cpu), result
 
 
 def big_record(rows=ROWS, seed=11):
@@ -48,8 +50,9 @@ def main():
     def evaluate():
         return records.evaluate_circle(records.clean_record(frame, "bench"))
 
-    seconds, result = median_time(evaluate)
-    print(f"clean + evaluate a {len(frame):,}-row circle record: {seconds:.2f} s (goal < 2 s)")
+    seconds, cpu, result = median_time(evaluate)
+    print(f"clean + evaluate a {len(frame):,}-row circle record: {seconds:.2f} s wall, {cpu:.2f} s CPU "
+          "(goal < 2 s)")
     print(f"  advance {result.metrics['advance_m']:.1f} m (true {truth['advance_m']:.1f} m), tactical diameter "
           f"{result.metrics['tactical_diameter_m']:.1f} m (true {truth['tactical_diameter_m']:.1f} m), "
           f"execute {result.metrics['execute_s']:.2f} s (true {truth['execute_s']:.2f} s), "
@@ -57,7 +60,7 @@ def main():
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "big.csv"
         frame.to_csv(path, index=False, float_format="%.6f")
-        read_s, _ = median_time(lambda: pd.read_csv(path, comment="#"), repeats=1)
+        read_s, _, _ = median_time(lambda: pd.read_csv(path, comment="#"), repeats=1)
         print(f"  reading the same record from CSV ({path.stat().st_size / 1e6:.0f} MB): {read_s:.2f} s more")
     return 0 if seconds < 2.0 else 1
 

@@ -127,6 +127,9 @@ def _course_agreement_deg(t, north, east, heading_deg):
     samples where the ship moves, or nan when the track is too short to tell."""
     if len(t) < 5:
         return float("nan")
+    if len(t) > 4000:  # a few thousand samples tell the course as well as a million
+        pick = np.linspace(0, len(t) - 1, 4001).astype(int)
+        t, north, east, heading_deg = t[pick], north[pick], east[pick], heading_deg[pick]
     step = max(1, len(t) // 200)  # course over ground between samples a few per cent of the record apart
     dn, de = north[step:] - north[:-step], east[step:] - east[:-step]
     moved = np.hypot(dn, de)
@@ -207,7 +210,10 @@ def clean_record(raw, source="record", max_gap_s=5.0, smooth_s=None):
         raise RecordError(f"{source}: missing column(s): {', '.join(missing)}; found {sorted(columns)}")
     position = ["lat_deg", "lon_deg"] if has_gnss else ["north_m", "east_m"]
     used = ["time_s", "heading_deg"] + position + [c for c in ("rudder_deg", "speed_kn") if c in columns]
-    frame = raw[used].apply(pd.to_numeric, errors="coerce")
+    frame = raw[used]
+    text = [c for c in used if not pd.api.types.is_numeric_dtype(frame[c])]
+    if text:  # only columns that are not numbers already need converting (and a copy)
+        frame = frame.assign(**{c: pd.to_numeric(frame[c], errors="coerce") for c in text})
     if frame.isna().to_numpy().any():
         row, column = _first_bad(frame.isna(), frame)
         raise RecordError(f"{source}: row {row} has a missing or non-numeric '{column}' value")
@@ -243,13 +249,16 @@ def clean_record(raw, source="record", max_gap_s=5.0, smooth_s=None):
         swapped_ne = to_local_metres(frame["lon_deg"], frame["lat_deg"])
     else:
         swapped_ne = (east, north)
-    _check_angles(t, north, east, heading_in, frame, position, source, swapped_ne)
+    _check_angles(t, north, east, heading_in, heading, frame, position, source, swapped_ne)
     grid = t[0] + dt * np.arange(int(math.floor((t[-1] - t[0]) / dt + 1e-9)) + 1)
-    out = {"raw_north_m": np.interp(grid, t, north), "raw_east_m": np.interp(grid, t, east),
-           "raw_heading_deg": np.interp(grid, t, heading)}
+    uniform = len(grid) == len(t) and np.allclose(grid, t, rtol=0, atol=1e-6 * dt)
+
+    def resample(values):
+        return np.asarray(values, float) if uniform else np.interp(grid, t, values)
+    out = {"raw_north_m": resample(north), "raw_east_m": resample(east), "raw_heading_deg": resample(heading)}
     for c in ("rudder_deg", "speed_kn"):
         if c in frame:
-            out[f"raw_{c}"] = np.interp(grid, t, frame[c].to_numpy())
+            out[f"raw_{c}"] = resample(frame[c].to_numpy())
     window_s = smoothing_window_s(grid, out["raw_heading_deg"]) if smooth_s is None else float(smooth_s)
     window = max(MIN_WINDOW_SAMPLES, _odd(window_s / dt))
     if len(grid) < 4 * window:
@@ -304,11 +313,10 @@ def _check_time_unit(t, north, east, frame, source):
                           "to get seconds")
 
 
-def _check_angles(t, north, east, heading_in, frame, position, source, swapped_ne):
+def _check_angles(t, north, east, heading_in, heading, frame, position, source, swapped_ne):
     """Raise RecordError when heading or rudder look like radians, or the positions look swapped."""
-    heading = np.degrees(np.unwrap(np.radians(heading_in)))
     as_given = _course_agreement_deg(t, north, east, heading)
-    if np.nanmax(np.abs(heading_in)) <= 2 * math.pi + 0.01:
+    if np.max(np.abs(heading_in)) <= 2 * math.pi + 0.01:
         as_radians = _course_agreement_deg(t, north, east, np.degrees(np.unwrap(heading_in)))
         if as_radians < 30 and not as_given < 30:
             k = int(np.argmax(np.abs(heading_in)))
@@ -499,8 +507,9 @@ def _approach_speed(record, t_exec):
     d = record.data
     if "speed_kn" in d:
         return knots_to_m_s(_interp(record, t_exec, "speed_kn"))
-    t = d.index.to_numpy()
-    v = np.hypot(np.gradient(d["north_m"].to_numpy(), t), np.gradient(d["east_m"].to_numpy(), t))
+    near = d.loc[t_exec - record.smooth_s: t_exec + record.smooth_s]
+    t = near.index.to_numpy()
+    v = np.hypot(np.gradient(near["north_m"].to_numpy(), t), np.gradient(near["east_m"].to_numpy(), t))
     return float(np.interp(t_exec, t, v))
 
 
