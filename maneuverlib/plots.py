@@ -71,11 +71,12 @@ def steady_circle(result):
     return (last["y0_m"] + radius * math.sin(towards), last["x0_m"] + radius * math.cos(towards)), 2 * radius
 
 
-def circle_marks(result, ax):
+def circle_marks(result, ax, steady=True):
     """Mark execute, advance, transfer, tactical and steady diameters of a circle test; return the Axes.
 
     Advance and transfer are drawn to the 90 deg point, the tactical diameter from the approach line
-    to the 180 deg point, and the steady turning circle (dashed) around the centre of the final turn.
+    to the 180 deg point, and (with ``steady``, for a simulated trial whose series ends in the steady
+    turn) the steady turning circle, dashed, around the centre of the final turn.
     """
     m, marks = result.metrics, result.marks
     execute, at_90, at_180 = marks["execute"], marks["turned_90"], marks["turned_180"]
@@ -95,10 +96,11 @@ def circle_marks(result, ax):
     ax.annotate("", xy=p180, xytext=foot180, arrowprops=dict(arrowstyle="<->", color="C3"))
     ax.text(*((foot180 + p180) / 2), f"tactical diameter\n{m['tactical_diameter_m']:.0f} m",
             color="C3", ha="center", va="top", fontsize=10)
-    (ce, cn), diameter = steady_circle(result)
-    angle = np.linspace(0, 2 * math.pi, 181)
-    ax.plot(ce + diameter / 2 * np.cos(angle), cn + diameter / 2 * np.sin(angle), color="C4", ls="--", lw=1.2,
-            label=f"steady turning circle, diameter {m['steady_turning_diameter_m']:.0f} m")
+    if steady:
+        (ce, cn), diameter = steady_circle(result)
+        angle = np.linspace(0, 2 * math.pi, 181)
+        ax.plot(ce + diameter / 2 * np.cos(angle), cn + diameter / 2 * np.sin(angle), color="C4", ls="--",
+                lw=1.2, label=f"steady turning circle, diameter {m['steady_turning_diameter_m']:.0f} m")
     ax.plot([p90[0]], [p90[1]], "o", color="C1", label="90° heading change")
     ax.plot([p180[0]], [p180[1]], "o", color="C3", label="180° heading change")
     return ax
@@ -139,3 +141,68 @@ def zigzag(result, axes=None):
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
     return ax
+
+
+def record_circle(evaluation, ax=None):
+    """Plot a turning-circle record as it was read: raw and smoothed track, execute, approach line,
+    90 and 180 deg points and the advance, transfer and tactical-diameter arrows; return the Axes."""
+    ax = _axes(ax, figsize=(7, 7))
+    d = evaluation.record.data
+    ax.plot(d["raw_east_m"], d["raw_north_m"], ".", ms=2, color="0.6", label="recorded positions")
+    track(d, ax=ax, label="smoothed track", color="C0")
+    execute = evaluation.marks["execute"]
+    psi = math.radians(execute.heading_deg)
+    reach = 1.2 * max(evaluation.metrics["advance_m"], evaluation.metrics["tactical_diameter_m"])
+    ax.plot([execute.y0_m - 0.3 * reach * math.sin(psi), execute.y0_m + reach * math.sin(psi)],
+            [execute.x0_m - 0.3 * reach * math.cos(psi), execute.x0_m + reach * math.cos(psi)],
+            ":", color="k", lw=0.8, label=f"approach heading {execute.heading_deg % 360:.1f}°")
+    circle_marks(evaluation, ax, steady=False)  # a record need not end in a steady turn
+    ax.set_xlabel("east [m]")
+    ax.set_ylabel("north [m]")
+    ax.set_title(f"Turning circle to {evaluation.turn_side}, execute at {execute.t_s:.1f} s")
+    ax.legend(loc="best", fontsize=9)
+    return ax
+
+
+def record_zigzag(evaluation, fit=None, fig=None):
+    """Plot a zig-zag record as it was read: heading change and rudder, raw and smoothed, both
+    "positive to port", with the execute, the reversals and each overshoot as a span beyond the
+    check heading; with a NomotoFit its heading is drawn too. Return the Figure."""
+    if fig is None:
+        fig = plt.figure(figsize=(10, 6))
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    d = evaluation.record.data
+    m, marks = evaluation.metrics, evaluation.marks
+    psi0 = marks["execute"].heading_deg
+    t = d.index.to_numpy()
+    top.plot(t, -(d["raw_heading_deg"] - psi0), ".", ms=2, color="0.6", label="heading change, recorded")
+    top.plot(t, -(d["heading_deg"] - psi0), color="C0", label="heading change (+ = port), smoothed")
+    if fit is not None:
+        top.plot(fit.heading_fit.index, -(fit.heading_fit - psi0), "--", color="C4",
+                 label=f"Nomoto fit: K = {fit.K_per_s:.3g} 1/s, T = {fit.T_s:.3g} s")
+    check = evaluation.settings["heading_deg"]
+    for level in (check, -check):
+        top.axhline(level, color="gray", lw=0.7, ls=":")
+    for k in range(1, len(m["overshoots_deg"]) + 1):
+        extreme = marks[f"extreme_{k}"]
+        value = -(extreme.heading_deg - psi0)
+        level = math.copysign(check, value)
+        top.vlines(extreme.t_s, level, value, color="C3", lw=3, alpha=0.7,
+                   label="overshoot" if k == 1 else None)
+        top.annotate(f"{m['overshoots_deg'][k - 1]:.1f}°", (extreme.t_s, value), textcoords="offset points",
+                     xytext=(6, -12 if value < 0 else 4), fontsize=9, color="C3")
+    bottom.plot(t, d["raw_rudder_deg"], ".", ms=2, color="0.6", label="rudder angle, recorded")
+    bottom.plot(t, d["rudder_deg"], color="C1", label="rudder angle (+ = port), smoothed")
+    for ax in (top, bottom):
+        ax.axvline(m["execute_s"], color="k", lw=1, label="execute" if ax is top else None)
+        for k, tr in enumerate(m["reversal_times_s"]):
+            ax.axvline(m["execute_s"] + tr, color="gray", lw=0.6, ls="--",
+                       label="reversal" if (k == 0 and ax is top) else None)
+        ax.set_ylabel("angle to port [deg]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
+    bottom.set_xlabel("time t [s]")
+    top.set_title(f"Zig-zag {check:g}/{check:g}, first rudder to {evaluation.turn_side}, "
+                  f"execute at {m['execute_s']:.1f} s")
+    fig.tight_layout()
+    return fig

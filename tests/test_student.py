@@ -9,8 +9,9 @@ from nbclient.exceptions import CellExecutionError
 from maneuverlib.course.student import BEGIN, END, build_student_edition, strip_solutions
 
 ROOT = Path(__file__).resolve().parent.parent
-# the exercises (the course map 00_course and M1-M3 have none)
-NOTEBOOKS = [p for p in sorted((ROOT / "notebooks").glob("[0-9]*.ipynb")) if p.stem != "00_course"]
+# the exercises and M1's own-record and hours-spent regions (the course map 00_course has none)
+NOTEBOOKS = [p for p in sorted((ROOT / "notebooks").glob("[0-9]*.ipynb")) if p.stem != "00_course"] + [
+    ROOT / "notebooks" / "m1_full_scale_trial.ipynb"]
 
 
 def solution_lines(nb):
