@@ -99,8 +99,11 @@ def cmd_criteria(args):
 
 
 def cmd_student(args):
-    from .course.student import build_student_edition
-    written = build_student_edition(args.out)
+    from .course.student import build_nbgrader_source, build_student_edition
+    if args.nbgrader:
+        written = build_nbgrader_source(args.out, names=args.notebooks or None, force=args.force)
+    else:
+        written = build_student_edition(args.out, force=args.force)
     for path in written:
         print(path)
 
@@ -155,8 +158,14 @@ def build_parser():
     rate_options(p)
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
     p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
-    p = sub.add_parser("student", help="write the student edition of the notebooks")
-    p.add_argument("--out", default="build/student", help="output folder (default build/student)")
+    p = sub.add_parser("student", help="write the student edition of the notebooks (or an nbgrader source)")
+    p.add_argument("--out", default="build/student", help="output folder (default build/student); never "
+                   "notebooks/ or a folder of notebooks it did not write")
+    p.add_argument("--force", action="store_true", help="replace files of an earlier edition in --out")
+    p.add_argument("--nbgrader", action="store_true", help="write nbgrader source notebooks (solutions kept, "
+                   "cell metadata from the markers) into --out, e.g. course/source/ps1")
+    p.add_argument("notebooks", nargs="*", help="with --nbgrader: the notebooks of the assignment (default: all "
+                   "with exercises), e.g. 01_free_fall.ipynb 06_circle_test.ipynb")
     p.set_defaults(func=cmd_student)
     p = sub.add_parser("report", help="run the M3 report notebook and export it to HTML without code")
     p.add_argument("--out", default="build/report", help="output folder (default build/report)")

@@ -41,8 +41,8 @@ def prime_forces(d, vp, rp, delta, eta, mistake=None):
     return x, y, n
 
 
-def eom(d, L, rho, m_prime, iz_prime, u, v, r, delta, u_c, mistake=None):
-    """Return [u_dot, v_dot, r_dot] from the equations of motion of docs/model.md §4."""
+def equations(d, L, rho, m_prime, iz_prime, u, v, r, delta, u_c, mistake=None):
+    """Return (M, f) of the equations of motion M [u_dot, v_dot, r_dot] = f of docs/model.md §4."""
     half = rho / 2
     x, y, n = prime_forces(d, v / u, r * L / u, delta, u_c / u, mistake)
     m = half * L**3 * m_prime
@@ -53,10 +53,17 @@ def eom(d, L, rho, m_prime, iz_prime, u, v, r, delta, u_c, mistake=None):
                      half * L**5 * iz_prime - added * half * L**5 * d["Nrp"]]])
     rigid = 0.0 if mistake == "no_rigid_body" else 1.0
     sway_sign = 1.0 if mistake == "rigid_body_sign" else -1.0
+    surge_sign = -1.0 if mistake == "surge_rigid_sign" else 1.0
     moment_length = 1.0 if mistake == "moment_length" else L
-    rhs = np.array([half * L**2 * u**2 * x + rigid * m * v * r,
+    rhs = np.array([half * L**2 * u**2 * x + rigid * surge_sign * m * v * r,
                     half * L**2 * u**2 * y + rigid * sway_sign * m * u * r,
                     half * L**2 * u**2 * n * moment_length])
+    return lhs, rhs
+
+
+def eom(d, L, rho, m_prime, iz_prime, u, v, r, delta, u_c, mistake=None):
+    """Return [u_dot, v_dot, r_dot] from the equations of motion of docs/model.md §4."""
+    lhs, rhs = equations(d, L, rho, m_prime, iz_prime, u, v, r, delta, u_c, mistake)
     return np.linalg.solve(lhs, rhs)
 
 
@@ -71,4 +78,13 @@ def abs_eom(mistake=None):
     def f(t, state, ship, u_c, delta):
         return eom(derivatives_of(ship), ship.L_m, ship.rho_kg_m3, ship.m_prime, ship.Iz_prime,
                    float(state[0]), float(state[1]), float(state[2]), delta, u_c, mistake)
+    return f
+
+
+def equation_rhs(index, mistake=None):
+    """Return fn(u, v, r, ship, u_c, delta): the right-hand side of equation index (0 surge, 1 sway, 2 yaw)."""
+    def f(u, v, r, ship, u_c, delta):
+        _, rhs = equations(derivatives_of(ship), ship.L_m, ship.rho_kg_m3, ship.m_prime, ship.Iz_prime,
+                           u, v, r, delta, u_c, mistake)
+        return rhs[index]
     return f
