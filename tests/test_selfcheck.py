@@ -259,7 +259,7 @@ VALUE_CASES = {
 
 
 def value_answer(name):
-    from maneuverlib import modified, sideslip, straight_run
+    from maneuverlib import modified, straight_run
     ship = load_ship()
     if name == "half_drag_recovery":
         _, _, ball = check.balls.load_ball_cases()
