@@ -1,4 +1,7 @@
-"""The student edition: placeholders instead of solutions, and each notebook stops at its first exercise."""
+"""The student edition: placeholders instead of solutions, every notebook with a marker, a stop at the
+first exercise, readable past it cell by cell, verdicts instead of tracebacks, and nothing overwritten."""
+import hashlib
+import re
 from pathlib import Path
 
 import nbformat
@@ -6,10 +9,28 @@ import pytest
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 
-from maneuverlib.course.student import BEGIN, END, build_student_edition, strip_solutions
+from maneuverlib.cli import main
+from maneuverlib.course.student import (
+    BEGIN,
+    EDITION_NOTE,
+    END,
+    MARKER_FILE,
+    build_student_edition,
+    nbgrader_notebook,
+    strip_solutions,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
-NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9]*.ipynb"))  # the exercises (M1-M3 have none)
+ALL = sorted((ROOT / "notebooks").glob("*.ipynb"))
+MARKED = [p for p in ALL if any(c.cell_type == "code" and BEGIN in c.source
+                                for c in nbformat.read(p, as_version=4).cells)]
+HINT = re.compile(r"# HINT:(.*)")
+PLACEHOLDER = re.compile(r'raise NotImplementedError\("(.*)"\)')
+
+
+def placeholder_messages(nb):
+    """Return the messages of the placeholders of a student notebook."""
+    return [m.group(1) for c in nb.cells for m in PLACEHOLDER.finditer(c.source)]
 
 
 def solution_lines(nb):
@@ -27,17 +48,37 @@ def solution_lines(nb):
     return lines
 
 
+def run(nb, allow_errors=False):
+    """Execute nb in a fresh kernel from the repository root (raises CellExecutionError unless allow_errors)."""
+    client = NotebookClient(nb, timeout=120, kernel_name="python3", allow_errors=allow_errors,
+                            resources={"metadata": {"path": str(ROOT)}})
+    client.execute()
+    return nb
+
+
+def errors(nb):
+    """Return {cell index: error output} of an executed notebook."""
+    return {k: o for k, c in enumerate(nb.cells) if c.cell_type == "code"
+            for o in c.outputs if o.output_type == "error"}
+
+
+def digest(folder):
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(Path(folder).glob("*.ipynb"))}
+
+
 @pytest.fixture(scope="module")
 def edition(tmp_path_factory):
     out = tmp_path_factory.mktemp("student")
     return {p.name: p for p in build_student_edition(out, ROOT / "notebooks")}
 
 
-def test_every_course_notebook_has_a_student_edition(edition):
-    assert sorted(edition) == [p.name for p in NOTEBOOKS]
+def test_every_notebook_with_a_marker_is_in_the_edition(edition):
+    assert sorted(edition) == [p.name for p in MARKED]
+    assert {"m2_own_problem.ipynb", "m3_report.ipynb"} <= set(edition)   # the assignments' templates
+    assert {p.name for p in ALL if p.name.startswith("0")} <= set(edition)
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", MARKED, ids=lambda p: p.name)
 def test_student_edition_holds_no_solution_line(edition, path):
     solution = nbformat.read(path, as_version=4)
     student = nbformat.read(edition[path.name], as_version=4)
@@ -47,35 +88,146 @@ def test_student_edition_holds_no_solution_line(edition, path):
     for line in lines:
         assert line not in text, f"solution line left in the student {path.name}: {line}"
     assert "YOUR CODE HERE" in text and "raise NotImplementedError" in text
+    assert "Exercise: write" not in text
     assert all(c.get("outputs", []) == [] for c in student.cells if c.cell_type == "code")
-    # everything outside the regions is unchanged
-    assert len(student.cells) == len(solution.cells)
-    for a, b in zip(student.cells, solution.cells):
+    assert student.cells[0].source == EDITION_NOTE          # it says that maneuverlib holds the solutions
+    assert "reference solutions" in EDITION_NOTE
+    body = [c for c in student.cells[1:] if "from maneuverlib.teach import selfcheck  # noqa" not in c.source]
+    assert len(body) == len(solution.cells)
+    for a, b in zip(body, solution.cells):                   # everything outside the regions is unchanged
         if BEGIN not in b.source:
             assert a.source == b.source
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", MARKED, ids=lambda p: p.name)
 def test_student_notebook_stops_at_its_first_exercise(edition, path):
     nb = nbformat.read(edition[path.name], as_version=4)
-    first = next(k for k, c in enumerate(nb.cells) if "YOUR CODE HERE" in c.source)
-    client = NotebookClient(nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(ROOT)}})
+    first = next(k for k, c in enumerate(nb.cells) if c.cell_type == "code" and "YOUR CODE HERE" in c.source)
     with pytest.raises(CellExecutionError) as failure:
-        client.execute()
+        run(nb)
     assert failure.value.ename == "NotImplementedError"
-    assert "Exercise: write" in failure.value.evalue
+    assert placeholder_messages(nb)[0] in failure.value.evalue    # the first blank's hint
     ran = [k for k, c in enumerate(nb.cells) if c.cell_type == "code" and c.execution_count is not None]
-    assert max(ran) == first, f"stopped at cell {max(ran)}, first exercise is cell {first}"
+    # A blank number stops its own cell; a blank function stops the next code cell, which calls it.
+    after = next(k for k, c in enumerate(nb.cells) if k > first and c.cell_type == "code")
+    assert max(ran) in (first, after), f"stopped at cell {max(ran)}, first exercise is cell {first}"
+
+
+@pytest.mark.parametrize("name", ["01_free_fall.ipynb", "04_nonlinear_abs_model.ipynb", "m2_own_problem.ipynb"])
+def test_cell_by_cell_past_a_blank_every_dependent_cell_gives_the_placeholders_message(edition, name):
+    nb = run(nbformat.read(edition[name], as_version=4), allow_errors=True)
+    failed, messages = errors(nb), placeholder_messages(nb)
+    assert len(failed) >= 2, "no cell depends on the blank?"
+    for k, error in failed.items():
+        assert error.ename == "NotImplementedError", f"cell {k}: {error.ename}: {error.evalue}"
+        assert any(m in error.evalue for m in messages), f"cell {k}: {error.evalue}"
+    if name.startswith("04"):   # the issue's example: the figure cell after the 1000 s run
+        figure = next(k for k, c in enumerate(nb.cells) if "s = library.series" in c.source)
+        assert figure in failed and "name 'library' is not defined" in failed[figure].evalue
+
+
+def test_a_failed_check_ends_the_cell_with_its_verdict():
+    solution = nbformat.read(ROOT / "notebooks" / "01_free_fall.ipynb", as_version=4)
+    check_cell = next(c for c in solution.cells if "selfcheck.free_fall_rhs(" in c.source)
+    wrong = ("import numpy as np\nfrom maneuverlib.teach import selfcheck\n\n"
+             "def free_fall_rhs(t, state, m, rho, A, Cd, g):\n"
+             "    z, zdot = state\n    return np.array([zdot, -g - rho * A * Cd * zdot**2 / (2 * m)])")
+    cells = [nbformat.v4.new_code_cell(wrong), nbformat.v4.new_code_cell(check_cell.source)]
+    nb = nbformat.v4.new_notebook(cells=cells)
+    with pytest.raises(CellExecutionError) as failure:
+        run(nb)
+    verdict = ("free_fall_rhs: looks like the drag uses zdot**2 without abs(): then it pushes the ball down "
+               "while it falls.")
+    assert failure.value.ename == "AssertionError"
+    assert failure.value.evalue == verdict
+    last_line = [line for line in nb.cells[1].outputs[0].traceback if line.strip()][-1]
+    assert re.sub(r"\x1b\[[0-9;]*m", "", last_line) == f"AssertionError: {verdict}"
+
+
+@pytest.mark.parametrize("path", MARKED, ids=lambda p: p.name)
+def test_hints_read_as_sentences(path):
+    hints = [m.group(1).strip() for c in nbformat.read(path, as_version=4).cells for m in HINT.finditer(c.source)]
+    assert hints, path.name
+    for hint in hints:
+        assert hint[0].isupper() and hint.endswith(".") and len(hint.split()) >= 6, hint
 
 
 def test_strip_solutions_keeps_indentation_and_hints():
-    source = "def f(x):\n    ### BEGIN SOLUTION\n    # HINT: the square of x\n    return x * x\n    ### END SOLUTION\n"
+    source = ("def f(x):\n    ### BEGIN SOLUTION\n    # HINT: Return the square of x.\n    return x * x\n"
+              "    ### END SOLUTION\n")
     student, count = strip_solutions(source)
     assert count == 1
-    assert student.splitlines() == ["def f(x):", "    # YOUR CODE HERE", "    # HINT: the square of x",
-                                    '    raise NotImplementedError("Exercise: write the square of x")']
+    assert student.splitlines() == ["def f(x):", "    # YOUR CODE HERE", "    # HINT: Return the square of x.",
+                                    '    raise NotImplementedError("Return the square of x.")']
 
 
 def test_unbalanced_markers_are_rejected():
     with pytest.raises(ValueError, match="without an END"):
         strip_solutions("### BEGIN SOLUTION\nx = 1\n")
+
+
+# ---------------------------------------------------------------- nothing overwritten
+
+def test_student_refuses_the_repository_notebooks_folder(capsys):
+    before = digest(ROOT / "notebooks")
+    assert main(["student", "--out", str(ROOT / "notebooks"), "--force"]) == 2
+    assert "refusing to write into" in capsys.readouterr().err
+    assert digest(ROOT / "notebooks") == before
+    assert not (ROOT / "notebooks" / MARKER_FILE).exists()
+
+
+def test_student_refuses_a_folder_inside_the_notebooks_folder(capsys):
+    assert main(["student", "--out", str(ROOT / "notebooks" / "student")]) == 2
+    assert "the course's notebooks folder" in capsys.readouterr().err
+    assert not (ROOT / "notebooks" / "student").exists()
+
+
+def test_student_refuses_a_folder_of_notebooks_it_did_not_write(tmp_path, capsys):
+    (tmp_path / "my_work.ipynb").write_text("{}", encoding="utf-8")
+    assert main(["student", "--out", str(tmp_path), "--force"]) == 2
+    err = capsys.readouterr().err
+    assert "holds notebooks this command did not write (my_work.ipynb" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["my_work.ipynb"]
+
+
+def test_student_never_overwrites_without_force(tmp_path, capsys):
+    out = tmp_path / "edition"
+    assert main(["student", "--out", str(out)]) == 0
+    assert (out / MARKER_FILE).exists()
+    mine = out / "01_free_fall.ipynb"
+    mine.write_text(mine.read_text(encoding="utf-8").replace("YOUR CODE HERE", "my answer"), encoding="utf-8")
+    capsys.readouterr()
+    assert main(["student", "--out", str(out)]) == 2
+    assert "pass --force to replace them" in capsys.readouterr().err
+    assert "my answer" in mine.read_text(encoding="utf-8")        # the student's work is still there
+    assert main(["student", "--out", str(out), "--force"]) == 0
+    assert "my answer" not in mine.read_text(encoding="utf-8")
+
+
+def test_nbgrader_source_obeys_the_same_rules(tmp_path, capsys):
+    out = tmp_path / "source" / "ps1"
+    args = ["student", "--nbgrader", "--out", str(out), "01_free_fall.ipynb", "06_circle_test.ipynb"]
+    assert main(args) == 0
+    assert sorted(p.name for p in out.glob("*.ipynb")) == ["01_free_fall.ipynb", "06_circle_test.ipynb"]
+    assert main(args) == 2 and "pass --force" in capsys.readouterr().err
+    assert main(["student", "--nbgrader", "--out", str(ROOT / "notebooks")]) == 2
+
+
+# ---------------------------------------------------------------- nbgrader metadata from the markers
+
+def test_nbgrader_metadata_is_derived_from_the_markers():
+    nb, points = nbgrader_notebook(nbformat.read(ROOT / "notebooks" / "06_circle_test.ipynb", as_version=4),
+                                   "06_circle_test")
+    graded = [c for c in nb.cells if "nbgrader" in c.metadata]
+    answers = [c for c in graded if c.metadata.nbgrader.solution]
+    checks = [c for c in graded if c.metadata.nbgrader.grade]
+    assert len(answers) == 3 and len(checks) == 3 and points == 3
+    for cell in answers:
+        assert BEGIN in cell.source and not cell.metadata.nbgrader.locked
+        # the hint stays above the region, where nbgrader's own placeholder keeps it
+        assert cell.source.index("# HINT:") < cell.source.index(BEGIN)
+    for cell in checks:
+        meta = cell.metadata.nbgrader
+        assert "assert verdict, verdict.message" in cell.source and meta.locked and meta.points == 1
+    assert len({c.metadata.nbgrader.grade_id for c in graded}) == len(graded)
+    assert not any("explorers" in c.source for c in nb.cells)          # no widgets in a graded notebook

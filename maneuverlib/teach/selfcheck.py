@@ -781,13 +781,13 @@ def unwritten_exercises(namespace):
 
 def _blocking(namespace):
     """Return a sentence naming the unwritten exercises that block the notebook ('' if none)."""
+    if _PENDING:  # the latest exercise cell stopped by its placeholder is the likeliest culprit
+        message = next(reversed(_PENDING.values()))
+        return "an exercise cell above is not written yet" + (f": {message}" if message else "")
     functions = unwritten_exercises(namespace)
     if functions:
         name, message = next(iter(functions.items()))
         return f"{name} is not written yet" + (f": {message}" if message else "")
-    if _PENDING:
-        message = next(reversed(_PENDING.values()))
-        return "an exercise cell above is not written yet" + (f": {message}" if message else "")
     return ""
 
 
