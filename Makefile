@@ -27,7 +27,7 @@ bench: venv
 	$(PY) benchmarks/bench.py
 
 student: venv
-	$(PY) -m maneuverlib student --out build/student
+	$(PY) -m maneuverlib student --out build/student --force
 
 report: venv
 	$(PY) -m maneuverlib report --out build/report
