@@ -113,7 +113,8 @@ def test_student_notebook_stops_at_its_first_exercise(edition, path):
     assert max(ran) in (first, after), f"stopped at cell {max(ran)}, first exercise is cell {first}"
 
 
-@pytest.mark.parametrize("name", ["01_free_fall.ipynb", "04_nonlinear_abs_model.ipynb", "m2_own_problem.ipynb"])
+@pytest.mark.parametrize("name", ["01_free_fall.ipynb", "02_ball_path.ipynb", "04_nonlinear_abs_model.ipynb",
+                                  "m2_own_problem.ipynb"])
 def test_cell_by_cell_past_a_blank_every_dependent_cell_gives_the_placeholders_message(edition, name):
     nb = run(nbformat.read(edition[name], as_version=4), allow_errors=True)
     failed, messages = errors(nb), placeholder_messages(nb)

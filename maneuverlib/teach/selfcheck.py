@@ -13,7 +13,8 @@ and names the ones the answer ignores (a constant or a global written where the 
 The references are the library's own functions, so a fix to the model reaches the checks.
 
 Imported inside IPython, the module also installs :func:`install_cell_guard`: a cell that fails on a
-name which an unwritten exercise above would have defined says so, instead of a bare ``NameError``.
+name (or key) which an unwritten exercise above would have defined says so, instead of a bare
+``NameError``.
 """
 import ast
 import dataclasses
@@ -792,25 +793,27 @@ def _blocking(namespace):
 
 
 def _guard(expression, namespace):
-    """Return expression(); a NameError while an exercise is unwritten becomes that exercise's message."""
+    """Return expression(); a missing name or key while an exercise is unwritten becomes its message."""
     try:
         return expression()
-    except NameError as error:
+    except (NameError, KeyError) as error:
         _raise_dependent(error, namespace)
 
 
 def _raise_dependent(error, namespace):
-    """Re-raise a NameError as the NotImplementedError of the exercise that would have defined the name."""
+    """Re-raise a NameError (or KeyError) as the NotImplementedError of the exercise that would have
+    defined the name (or filled the key)."""
     blocking = _blocking(namespace)
     if not blocking:
         raise error
-    raise NotImplementedError(f"{error}: the cell that computes it stopped because {blocking}") from None
+    what = error if isinstance(error, NameError) else f"{type(error).__name__} {error}"
+    raise NotImplementedError(f"{what}: the cell that computes it stopped because {blocking}") from None
 
 
 _WRAPPER = """
 try:
     pass
-except NameError as __exercise_error:
+except (NameError, KeyError) as __exercise_error:
     __import__("maneuverlib.teach.selfcheck", fromlist=["_raise_dependent"])._raise_dependent(
         __exercise_error, globals())
 """
@@ -818,7 +821,8 @@ _LAST = '__import__("maneuverlib.teach.selfcheck", fromlist=["_guard"])._guard(l
 
 
 class _DependentCells:
-    """An IPython AST transformer: while an exercise is unwritten, a cell's NameError names that exercise."""
+    """An IPython AST transformer: while an exercise is unwritten, a cell's NameError (or KeyError: a
+    table left empty by the stopped cell) names that exercise."""
 
     def __init__(self, shell):
         self.shell = shell
