@@ -102,6 +102,8 @@ def cmd_student(args):
     from .course.student import build_nbgrader_source, build_student_edition
     if args.nbgrader:
         written = build_nbgrader_source(args.out, names=args.notebooks or None, force=args.force)
+    elif args.notebooks:
+        raise ValueError("naming notebooks needs --nbgrader (the student edition holds every notebook with exercises)")
     else:
         written = build_student_edition(args.out, force=args.force)
     for path in written:
