@@ -828,6 +828,7 @@ class _DependentCells:
         self.shell = shell
 
     def visit(self, node):
+        """Return the cell's module, wrapped so that a NameError or KeyError names the blocking exercise."""
         try:
             if not isinstance(node, ast.Module) or not node.body or not _blocking(self.shell.user_ns):
                 return node
