@@ -15,6 +15,10 @@ EXAMPLE_NAMES = {
     "my_ship.toml": "the user's own copy of the ship file (README.md)",
     "our_trial_2027.csv": "a record the student will add (notebook m1)",
     "x.csv": "an example argument in a docstring (datafiles.py)",
+    "RECORD.csv": "the placeholder of the `evaluate` command's record argument (cli.py, docs, m1)",
+    "trial.csv": "an example record name in notebook m1's instructions",
+    "big.csv": "the scratch record the records benchmark writes and deletes",
+    "nbgrader_config.py": "the config file an instructor's nbgrader course folder holds (README, test_nbgrader)",
 }
 # Documents that parallel branches add; the lead empties this set once they are merged.
 ADDED_BY_OTHER_BRANCHES = {"08_course_stability.ipynb"}
