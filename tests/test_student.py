@@ -75,7 +75,7 @@ def edition(tmp_path_factory):
 def test_every_notebook_with_a_marker_is_in_the_edition(edition):
     assert sorted(edition) == [p.name for p in MARKED]
     assert {"m2_own_problem.ipynb", "m3_report.ipynb"} <= set(edition)   # the assignments' templates
-    assert {p.name for p in ALL if p.name.startswith("0")} <= set(edition)
+    assert {p.name for p in ALL if p.name[:2].isdigit() and p.stem != "00_course"} <= set(edition)  # the map has none
 
 
 @pytest.mark.parametrize("path", MARKED, ids=lambda p: p.name)
@@ -123,8 +123,8 @@ def test_cell_by_cell_past_a_blank_every_dependent_cell_gives_the_placeholders_m
         assert error.ename == "NotImplementedError", f"cell {k}: {error.ename}: {error.evalue}"
         assert any(m in error.evalue for m in messages), f"cell {k}: {error.evalue}"
     if name.startswith("04"):   # the issue's example: the figure cell after the 1000 s run
-        figure = next(k for k, c in enumerate(nb.cells) if "s = library.series" in c.source)
-        assert figure in failed and "name 'library' is not defined" in failed[figure].evalue
+        figure = next(k for k, c in enumerate(nb.cells) if "your abs_eom" in c.source and "plots.track" in c.source)
+        assert figure in failed and "name 'mine' is not defined" in failed[figure].evalue
 
 
 def test_a_failed_check_ends_the_cell_with_its_verdict():
