@@ -9,6 +9,7 @@ edition, report, synthetic records).
 """
 from .abs_model import ModelValidityError, accelerations, hull_forces, hull_forces_prime, prepare
 from .balls import drop, throw
+from .course_stability import pullout_test, reverse_spiral_test, spiral_test, steady_turn_curve
 from .criteria import imo_criteria, judge
 from .datafiles import data_path
 from .maneuvers import (
@@ -28,5 +29,6 @@ __all__ = [
     "accelerations", "circle_test", "crash_stop_test", "data_path", "default_ship", "drop",
     "hull_forces", "hull_forces_prime", "imo_criteria", "initial_turning_test", "judge",
     "knots_to_m_s", "load_ship", "m_s_to_knots", "modified", "neutral_rudder", "prepare",
-    "straight_run", "throw", "zigzag_test",
+    "pullout_test", "reverse_spiral_test", "spiral_test", "steady_turn_curve", "straight_run", "throw",
+    "zigzag_test",
 ]

@@ -87,6 +87,52 @@ def cmd_zigzag(args):
     _print(result.metrics, args.json, f"Zig-zag {args.rudder_deg:g}/{args.heading_deg:g} (Exercise 7)")
 
 
+def _float_list(text):
+    """Return a comma-separated list of finite floats for argparse, e.g. "10,5,0,-5,-10"."""
+    try:
+        values = [_finite_float(part) for part in text.split(",") if part.strip()]
+    except argparse.ArgumentTypeError as error:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of numbers: {text!r} ({error})") from None
+    if not values:
+        raise argparse.ArgumentTypeError(f"an empty list: {text!r}")
+    return values
+
+
+def _json_safe(values):
+    """Return values with NaN (a metric that does not apply, e.g. no loop) replaced by None (null)."""
+    def clean(x):
+        if isinstance(x, float) and math.isnan(x):
+            return None
+        if isinstance(x, list):
+            return [clean(v) for v in x]
+        return x
+    return {key: clean(value) for key, value in values.items()}
+
+
+def cmd_spiral(args):
+    from .course_stability import DEFAULT_SPIRAL_STEPS_DEG, spiral_test
+    steps = args.rudder_steps_deg or DEFAULT_SPIRAL_STEPS_DEG
+    result = spiral_test(_ship(args), speed_kn=args.speed_kn, rudder_steps_deg=steps, rate_deg_s=_rate(args))
+    values = {**result.metrics, "hold_s": result.points["hold_s"].tolist(), "leg": result.points["leg"].tolist()}
+    if args.json:
+        _print(_json_safe(values), True, "")
+    else:
+        _print({k: v for k, v in values.items() if k != "leg"}, False, "Direct (Dieudonne) spiral")
+
+
+def cmd_reverse_spiral(args):
+    from .course_stability import DEFAULT_REVERSE_RATES_DEG_S, reverse_spiral_test
+    rates = args.yaw_rates_deg_s or DEFAULT_REVERSE_RATES_DEG_S
+    result = reverse_spiral_test(_ship(args), speed_kn=args.speed_kn, yaw_rates_deg_s=rates, rate_deg_s=_rate(args))
+    _print(_json_safe(result.metrics), args.json, "Reverse (Bech) spiral: mean rudder at each yaw rate")
+
+
+def cmd_pullout(args):
+    from .course_stability import pullout_test
+    result = pullout_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg, rate_deg_s=_rate(args))
+    _print(_json_safe(result.metrics), args.json, f"Pull-out from +-{abs(args.rudder_deg):g} deg turns")
+
+
 def cmd_criteria(args):
     from .criteria import imo_criteria
     table = imo_criteria(_ship(args)).table
@@ -152,6 +198,23 @@ def build_parser():
     p = add("zigzag", cmd_zigzag, "Exercise 7: zig-zag test")
     ship_options(p, 10.0)
     p.add_argument("--heading-deg", type=_finite_float, default=10.0, help="check heading in deg")
+    rate_options(p)
+    p = add("spiral", cmd_spiral, "Course stability: direct (Dieudonne) spiral, loop width and height")
+    p.add_argument("--speed-kn", type=_finite_float, default=15.0, help="command speed in knots")
+    p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
+    p.add_argument("--rudder-steps-deg", type=_float_list, default=None, metavar="LIST",
+                   help="rudder angles in deg from one extreme to the other, comma-separated "
+                        "(positive to port; default 10 ... -10)")
+    rate_options(p)
+    p = add("reverse-spiral", cmd_reverse_spiral,
+            "Course stability: reverse (Bech) spiral, the mean rudder that holds each yaw rate")
+    p.add_argument("--speed-kn", type=_finite_float, default=15.0, help="command speed in knots")
+    p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
+    p.add_argument("--yaw-rates-deg-s", type=_float_list, default=None, metavar="LIST",
+                   help="yaw rates to hold in deg/s, comma-separated (negative to port; default -0.28 ... 0.28)")
+    rate_options(p)
+    p = add("pullout", cmd_pullout, "Course stability: pull-out test to port and to starboard")
+    ship_options(p, 20.0)
     rate_options(p)
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
     p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")

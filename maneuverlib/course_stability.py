@@ -1,0 +1,534 @@
+"""Course-stability trials (docs/model.md §11): the steady-turn curve, direct and reverse spiral, pull-out.
+
+A course-unstable ship has, over a range of small rudder angles, three steady turns for one rudder
+angle: a port turn, a starboard turn and, between them, an unstable one that no fixed rudder holds.
+The steady-turn curve ``r(delta)`` is then S-shaped; ``delta(r)`` stays single valued, which is why
+the curve is solved with the yaw rate as the parameter. The trials measure the same curve at sea:
+
+- the direct (Dieudonne) spiral steps the rudder and waits for a steady yaw rate; it follows the
+  stable branches and jumps between them at the folds, drawing a hysteresis loop;
+- the reverse (Bech) spiral holds a commanded yaw rate with a controller and records the mean
+  rudder; it also maps the unstable middle branch;
+- the pull-out puts the rudder amidships after a steady turn and follows the yaw rate to its limit.
+
+Sign convention as everywhere in the course: positive rudder turns to port, so ``r < 0``.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq, fsolve
+
+from . import validate
+from .abs_model import prepare
+from .maneuvers import Mark, TrialResult
+from .rudder import SteeringGear
+from .ship import ship_or_default
+from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
+from .units import DEFAULT_RUDDER_RATE_DEG_S, knots_to_m_s
+
+# The steadiness criterion of every trial here: the yaw rate is steady when it has changed by less
+# than STEADY_TOL_DEG_S over the last STEADY_WINDOW_S. The slowest mode of the VLCC's steady turns
+# is a surge-yaw oscillation decaying in 150-650 s; a shorter window can end a step at one of its
+# turning points (120 s windows left errors of 0.004 deg/s, 300 s windows 0.0003 deg/s).
+STEADY_WINDOW_S = 300.0
+STEADY_TOL_DEG_S = 0.0002
+MAX_HOLD_S = 20000.0
+# Two legs of a direct spiral that differ by more than this at one rudder angle (deg/s) are on
+# different branches: 50 times the steadiness tolerance, far below any branch-to-branch distance.
+HYSTERESIS_DEG_S = 0.01  # a step that is not steady after this long is recorded as not steady
+
+# Continuation of the steady-turn curve: the largest step in yaw rate between two solves.
+CURVE_STEP_DEG_S = 0.005
+AUTO_LIMIT_DEG_S = 2.0  # the automatic range never goes past this yaw rate
+
+DEFAULT_SPIRAL_STEPS_DEG = (10.0, 8.0, 6.0, 5.0, 4.5, 4.0, 3.5, 3.0, 2.5, 2.0, 1.5, 1.0, 0.5, 0.0, -0.5,
+                            -1.0, -1.5, -2.0, -2.5, -3.0, -3.5, -4.0, -4.5, -5.0, -5.5, -6.0, -8.0, -10.0)
+DEFAULT_REVERSE_RATES_DEG_S = tuple(np.round(np.arange(-0.28, 0.2801, 0.04), 2))
+
+
+@dataclass(frozen=True)
+class Fold:
+    """A fold of the steady-turn curve, where d delta / d r = 0: yaw rate (deg/s) and rudder (deg)."""
+
+    yaw_rate_deg_s: float
+    rudder_deg: float
+
+
+@dataclass(frozen=True)
+class SteadyTurnCurve:
+    """The steady turns of a ship at one command speed.
+
+    ``points`` (one row per yaw rate, ascending): ``r_deg_s``, ``rudder_deg``, ``u_m_s``, ``v_m_s``,
+    ``speed_m_s``, ``drift_deg`` and ``stable`` (all eigenvalues of the 3x3 Jacobian of the surge,
+    sway and yaw equations at a fixed rudder have negative real parts). ``folds`` lists the
+    :class:`Fold` points in ascending yaw rate; ``zero_rudder_deg_s`` the yaw rates of the steady
+    turns with the rudder amidships (one for a stable ship, three for an unstable one).
+    """
+
+    points: pd.DataFrame
+    folds: tuple
+    zero_rudder_deg_s: tuple
+    speed_kn: float
+    ship: object = None
+    walk: tuple = ()  # ((r in rad/s, [u/u_c, v/u_c, delta]), ...): the dense continuation, ascending r
+
+    def yaw_rates_at(self, rudder_deg):
+        """Return the yaw rates (deg/s, ascending) of every steady turn at rudder_deg on the curve."""
+        target = math.radians(validate.finite("rudder_deg", rudder_deg))
+        model, u_c = prepare(self.ship), knots_to_m_s(self.speed_kn)
+        return _rudder_crossings(model, u_c, self.walk, target)
+
+    @property
+    def loop_width_deg(self):
+        """Return the rudder range (deg) between the two folds, 0 when the curve has none."""
+        if len(self.folds) < 2:
+            return 0.0
+        rudders = [f.rudder_deg for f in self.folds]
+        return max(rudders) - min(rudders)
+
+
+def _scaled_residual(model, u_c, r):
+    """Return f(x) for x = [u/u_c, v/u_c, delta]: the accelerations made nondimensional by L/u_c^2."""
+    length = model.ship.L_m
+    scale = length / (u_c * u_c)
+    state = np.zeros(7)
+
+    def residual(x):
+        u = x[0] * u_c
+        if not u > 0:
+            return [1e3, 1e3, 1e3]  # outside the model: push the solver back
+        state[0], state[1], state[2], state[6] = u, x[1] * u_c, r, x[2]
+        du, dv, dr = model.rhs(0.0, state, u_c, 0.0)[:3]
+        return [du * scale, dv * scale, dr * length * scale]
+    return residual
+
+
+def _solve_steady(model, u_c, r, guess):
+    """Return [u/u_c, v/u_c, delta] of the steady turn at yaw rate r (rad/s), or None if none is found."""
+    solution, info, ok, _ = fsolve(_scaled_residual(model, u_c, r), guess, full_output=True, xtol=1e-13)
+    # The residual decides, not fsolve's flag: at full convergence it may report "no progress".
+    if np.max(np.abs(info["fvec"])) > 1e-10 or solution[0] <= 0:
+        return None
+    return solution
+
+
+def _is_stable(model, u_c, u, v, r, delta):
+    """Return True if the steady turn is stable at a fixed rudder (Jacobian eigenvalues, real part < 0)."""
+    base = np.array([u, v, r, 0.0, 0.0, 0.0, delta])
+    f0 = model.rhs(0.0, base, u_c, 0.0)[:3]
+    steps = (1e-6 * u_c, 1e-6 * u_c, 1e-6 * u_c / model.ship.L_m)
+    jac = np.empty((3, 3))
+    for k, h in enumerate(steps):
+        moved = base.copy()
+        moved[k] += h
+        jac[:, k] = (model.rhs(0.0, moved, u_c, 0.0)[:3] - f0) / h
+    return bool(np.max(np.linalg.eigvals(jac).real) < 0)
+
+
+def _continue(model, u_c, targets, max_rudder_rad, auto):
+    """Return {r: solution} along one side of the curve, stepping outward from r = 0 (rad/s).
+
+    ``targets`` are the yaw rates wanted on this side, all of one sign (or zero). With ``auto`` the
+    walk goes on, in CURVE_STEP_DEG_S steps, until the rudder passes its limit or no steady turn
+    exists any more; otherwise a target without a steady turn raises ValueError.
+    """
+    step = math.radians(CURVE_STEP_DEG_S)
+    sign = 1.0 if max(targets, key=abs, default=0.0) >= 0 else -1.0
+    far = math.radians(AUTO_LIMIT_DEG_S) if auto else max((abs(t) for t in targets), default=0.0)
+    grid = np.arange(0.0, far + 1e-15, step)
+    grid = np.union1d(grid, [abs(t) for t in targets])
+    found, guess = {}, np.array([1.0, 0.0, 0.0])
+    for magnitude in grid:
+        r = sign * float(magnitude)
+        solution = _solve_steady(model, u_c, r, guess)
+        if solution is None or abs(solution[2]) > max_rudder_rad:
+            if auto:
+                break
+            raise ValueError(
+                f"yaw_rates_deg_s: no steady turn at r = {math.degrees(r):.4g} deg/s with the rudder "
+                f"within +-{math.degrees(max_rudder_rad):g} deg; the steady yaw rates of this ship "
+                f"reach about {math.degrees(sign * grid[max(len(found) - 1, 0)]):.3g} deg/s on this side")
+        found[r] = solution
+        guess = solution
+    return found
+
+
+def _fold_between(model, u_c, r_low, r_high, guess):
+    """Return the Fold where d delta / d r = 0 between two yaw rates (rad/s), by brentq on the slope."""
+    h = 1e-4 * math.radians(1.0)  # 1e-4 deg/s: small against the curvature, large against xtol
+
+    def slope(r):
+        ahead = _solve_steady(model, u_c, r + h, guess)
+        behind = _solve_steady(model, u_c, r - h, guess)
+        return (ahead[2] - behind[2]) / (2 * h)
+
+    r_fold = brentq(slope, r_low, r_high, xtol=1e-12)
+    solution = _solve_steady(model, u_c, r_fold, guess)
+    return Fold(math.degrees(r_fold), math.degrees(solution[2]))
+
+
+def _rudder_crossings(model, u_c, walk, target):
+    """Return the yaw rates (deg/s) where the walked curve passes delta = target (rad), by brentq."""
+    r = np.array([w[0] for w in walk])
+    gap = np.array([w[1][2] for w in walk]) - target
+    rates = []
+    for k in np.flatnonzero(gap[:-1] * gap[1:] <= 0):
+        if gap[k] == 0 and k > 0:
+            continue  # a walked point exactly on the target was counted with the previous interval
+        guess = walk[k][1]
+
+        def offset(rr, guess=guess):
+            return _solve_steady(model, u_c, rr, guess)[2] - target
+        rates.append(math.degrees(brentq(offset, r[k], r[k + 1], xtol=1e-12)) if gap[k + 1] != 0
+                     else math.degrees(r[k + 1]))
+    return tuple(rates)
+
+
+def steady_turn_curve(ship=None, speed_kn=15.0, yaw_rates_deg_s=None, max_rudder_deg=35.0):
+    """Return the SteadyTurnCurve: the steady turns solved from u_dot = v_dot = r_dot = 0.
+
+    At each yaw rate r the surge speed u, the sway speed v and the rudder angle delta that make all
+    three accelerations vanish are found by root finding, starting from the straight course and
+    stepping outward in r (at most 0.005 deg/s a step, each solve starting from the last), so that
+    the unstable middle branch is followed like the stable ones. ``yaw_rates_deg_s=None`` walks out
+    on both sides until the rudder passes ``max_rudder_deg`` or no steady turn exists. The folds
+    are located by brentq on the slope d delta / d r, and the zero-rudder turns by brentq on delta.
+    """
+    ship = ship_or_default(ship)
+    u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
+    max_rudder = math.radians(validate.in_range("max_rudder_deg", max_rudder_deg, 1.0, 90.0, "deg"))
+    model = prepare(ship)
+    auto = yaw_rates_deg_s is None
+    if auto:
+        targets = []
+    else:
+        asked = [validate.in_range("yaw_rates_deg_s", x, -AUTO_LIMIT_DEG_S, AUTO_LIMIT_DEG_S, "deg/s")
+                 for x in np.atleast_1d(yaw_rates_deg_s).tolist()]
+        names = {math.radians(x): x for x in asked}  # report the rates exactly as asked
+        targets = list(names)
+        if not targets:
+            raise ValueError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
+    solutions = {}
+    for side in (-1.0, 1.0):
+        wanted = [t for t in targets if t * side > 0]
+        if auto or wanted or not solutions:
+            side_targets = wanted if wanted else ([0.0] if not auto else [side * 1e-300])
+            solutions.update(_continue(model, u_c, side_targets, max_rudder, auto))
+    # The dense walk serves the folds and the zero-rudder turns; the table keeps the asked-for rates.
+    walk = sorted(solutions)
+    r_walk = np.array(walk)
+    sol_walk = [solutions[r] for r in walk]
+    delta_walk = np.array([s[2] for s in sol_walk])
+    folds = []
+    slope = np.diff(delta_walk)
+    for k in np.flatnonzero(np.sign(slope[:-1]) * np.sign(slope[1:]) < 0):
+        folds.append(_fold_between(model, u_c, r_walk[k], r_walk[k + 2], sol_walk[k + 1]))
+    walk_pairs = tuple((r, solutions[r]) for r in walk)
+    zeros = _rudder_crossings(model, u_c, walk_pairs, 0.0)
+    keep = walk if auto else sorted(set(targets))
+    rows = []
+    for r in keep:
+        un, vn, delta = solutions[r]
+        u, v = un * u_c, vn * u_c
+        rows.append({"r_deg_s": math.degrees(r) if auto else names[r], "rudder_deg": math.degrees(delta),
+                     "u_m_s": u, "v_m_s": v, "speed_m_s": math.hypot(u, v),
+                     "drift_deg": math.degrees(math.atan2(-v, u)),
+                     "stable": _is_stable(model, u_c, u, v, r, delta)})
+    points = pd.DataFrame(rows)
+    return SteadyTurnCurve(points=points, folds=tuple(folds), zero_rudder_deg_s=zeros, speed_kn=float(speed_kn),
+                           ship=ship, walk=walk_pairs)
+
+
+# ---------------------------------------------------------------------------------------------
+# Trials by simulation
+
+
+@dataclass(frozen=True)
+class StabilityTrial:
+    """A course-stability trial: the TrialResult (kind, settings, series, metrics, marks) and its
+    measured points as a DataFrame (one row per rudder step, yaw-rate target or pull-out side)."""
+
+    trial: TrialResult
+    points: pd.DataFrame
+
+    @property
+    def kind(self):
+        """The trial's kind: "spiral", "reverse_spiral" or "pullout"."""
+        return self.trial.kind
+
+    @property
+    def settings(self):
+        """The trial's settings as a dict."""
+        return self.trial.settings
+
+    @property
+    def series(self):
+        """The time series (DataFrame, index t_s)."""
+        return self.trial.series
+
+    @property
+    def metrics(self):
+        """The metrics: named numbers and the point lists ``rudder_deg`` and ``yaw_rate_deg_s``."""
+        return self.trial.metrics
+
+    @property
+    def marks(self):
+        """Named instants (Mark) of the trial."""
+        return self.trial.marks
+
+
+def _check_steadiness(window_s, tol_deg_s, max_hold_s):
+    """Return the validated steadiness criterion (window in s, tolerance in rad/s, time limit in s)."""
+    window = validate.in_range("window_s", window_s, 10.0, 3600.0, "s")
+    tol = validate.in_range("tol_deg_s", tol_deg_s, 1e-6, 0.1, "deg/s")
+    limit = validate.in_range("max_hold_s", max_hold_s, window, 1e6, "s")
+    return window, math.radians(tol), limit
+
+
+def _hold_until_steady(model, trajectory, t, state, u_c, command, gear, window, tol, max_hold, rtol, atol):
+    """Hold a rudder command until the yaw rate is steady; return (t, state, time held, steady).
+
+    Steady: the yaw rate changed by less than ``tol`` (rad/s) over the last ``window`` seconds,
+    checked at the end of every window after the rudder has reached its command.
+    """
+    start = t
+    r_before = None
+    while t - start < max_hold:
+        t, state, _ = run_phase(model, trajectory, t, state, Phase(t + window, u_c, command, gear),
+                                rtol=rtol, atol=atol)
+        at_command = abs(state[6] - command) < 1e-12
+        if r_before is not None and at_command and abs(state[2] - r_before) < tol:
+            return t, state, t - start, True
+        r_before = state[2] if at_command else None
+    return t, state, t - start, False
+
+
+def _steady_row(leg, rudder_deg, state, held, steady):
+    """Return one row of a spiral's points: the steady turn at the end of a hold."""
+    u, v, r = state[0], state[1], state[2]
+    return {"leg": leg, "rudder_deg": float(rudder_deg), "r_deg_s": math.degrees(r), "u_m_s": float(u),
+            "v_m_s": float(v), "speed_m_s": math.hypot(u, v), "drift_deg": math.degrees(math.atan2(-v, u)),
+            "hold_s": float(held), "steady": bool(steady)}
+
+
+def _rate_setup(ship, speed_kn, rate_deg_s):
+    """Return (ship, model, u_c, gear) after checking the common inputs."""
+    ship = ship_or_default(ship)
+    u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
+    return ship, prepare(ship), u_c, SteeringGear(rate_deg_s=rate_deg_s)
+
+
+def _straight(u_c):
+    """Return the state of a straight run at u = u_c with the rudder amidships."""
+    return np.array([u_c, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+
+
+def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_DEG,
+                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S,
+                max_hold_s=MAX_HOLD_S, sample_s=5.0, rtol=RTOL, atol=ATOL):
+    """Return a StabilityTrial of the direct (Dieudonne) spiral.
+
+    From the straight course the rudder goes to the first of ``rudder_steps_deg`` (one extreme) and
+    is held until the turn is steady; then it steps through the sequence to the other extreme
+    ("down" leg) and back ("up" leg). Each step is held until the yaw rate is steady: it changed by
+    less than ``tol_deg_s`` over the last ``window_s`` seconds (default 0.0002 deg/s in 300 s); a
+    step not steady after ``max_hold_s`` is kept with ``steady = False``. ``points`` holds, per
+    step, the leg, the rudder, the steady yaw rate, speed and drift, and the time the step took.
+
+    The loop is the range of rudder angles where the two legs disagree (by more than 0.01 deg/s):
+    there the ship keeps turning to the side it came from. Metrics: ``jump_rudder_down_deg`` and
+    ``jump_rudder_up_deg``, the rudder angles at which the yaw rate jumped to the other side on the
+    way down and on the way up (each within one step past its fold; NaN without a loop);
+    ``loop_width_deg``, their distance (0 without a loop); ``loop_height_deg_s``, the difference
+    of the two legs' yaw rates at zero rudder (NaN if the sequence misses 0); ``total_time_s``;
+    and the point lists ``rudder_deg``, ``yaw_rate_deg_s`` (both legs, in trial order).
+    """
+    ship, model, u_c, gear = _rate_setup(ship, speed_kn, rate_deg_s)
+    window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
+    steps = [float(x) for x in np.atleast_1d(rudder_steps_deg).tolist()]
+    for x in steps:
+        gear.command_rad(x, "rudder_steps_deg")  # each step within the rudder's limits
+    diffs = np.diff(steps)
+    if len(steps) < 3 or not (np.all(diffs < 0) or np.all(diffs > 0)):
+        raise ValueError(f"rudder_steps_deg must be at least 3 angles in strictly falling or rising order "
+                         f"(from one extreme to the other), got {list(steps)}")
+    first, back = ("down", "up") if diffs[0] < 0 else ("up", "down")
+    sequence = [(first, x) for x in steps] + [(back, x) for x in steps[-2::-1]]
+    trajectory = Trajectory()
+    t, state = 0.0, _straight(u_c)
+    rows, starts = [], []
+    for leg, rudder in sequence:
+        starts.append(t)
+        t, state, held, steady = _hold_until_steady(model, trajectory, t, state, u_c, math.radians(rudder), gear,
+                                                    window, tol, max_hold, rtol, atol)
+        rows.append(_steady_row(leg, rudder, state, held, steady))
+    points = pd.DataFrame(rows)
+    metrics, jump_rows = _loop_metrics(points)
+    marks = {}
+    for leg, row in jump_rows.items():
+        s = trajectory.state_at(starts[row])
+        marks[f"jump_{leg}"] = Mark(float(starts[row]), float(s[3]), float(s[4]), math.degrees(s[5]))
+    metrics.update(total_time_s=float(t), rudder_deg=points["rudder_deg"].tolist(),
+                   yaw_rate_deg_s=points["r_deg_s"].tolist())
+    settings = dict(speed_kn=speed_kn, rudder_steps_deg=list(steps), rate_deg_s=rate_deg_s, window_s=window,
+                    tol_deg_s=tol_deg_s, max_hold_s=max_hold)
+    trial = TrialResult("spiral", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m)
+    return StabilityTrial(trial, points)
+
+
+def _loop_metrics(points):
+    """Return (the loop metrics of a direct spiral's points, {leg: row index of its jump}).
+
+    The loop is where the two legs disagree: at those rudder angles the ship kept turning to the
+    side it came from. The "down" leg (rudder decreasing) jumps at the first step below that range,
+    the "up" leg at the first step above it.
+    """
+    first = points["leg"].iloc[0]
+    turn = int(np.flatnonzero(points["leg"].to_numpy() == first)[-1])  # the far extreme: on both legs
+    index = {leg: {x: k for k, x in points["rudder_deg"][points["leg"] == leg].items()} for leg in ("down", "up")}
+    other = "up" if first == "down" else "down"
+    index[other][float(points["rudder_deg"].iloc[turn])] = turn
+    r = points["r_deg_s"].to_numpy()
+    both = sorted(set(index["down"]) & set(index["up"]))
+    loop = [x for x in both if abs(r[index["down"][x]] - r[index["up"][x]]) > HYSTERESIS_DEG_S]
+    jumps, rows = {"down": float("nan"), "up": float("nan")}, {}
+    if loop:
+        below = [x for x in both if x < min(loop)]
+        above = [x for x in both if x > max(loop)]
+        if below:
+            jumps["down"] = max(below)
+            rows["down"] = index["down"][jumps["down"]]
+        if above:
+            jumps["up"] = min(above)
+            rows["up"] = index["up"][jumps["up"]]
+    width = jumps["up"] - jumps["down"] if len(rows) == 2 else (float("nan") if loop else 0.0)
+    height = abs(r[index["up"][0.0]] - r[index["down"][0.0]]) if 0.0 in both else float("nan")
+    metrics = {"loop_width_deg": float(width), "loop_height_deg_s": float(height),
+               "jump_rudder_down_deg": float(jumps["down"]), "jump_rudder_up_deg": float(jumps["up"])}
+    return metrics, rows
+
+
+def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S,
+                 window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S, max_hold_s=MAX_HOLD_S, sample_s=5.0,
+                 rtol=RTOL, atol=ATOL):
+    """Return a StabilityTrial of the pull-out test, to port (+rudder_deg) and to starboard.
+
+    On each side the ship turns steadily with the rudder at +-|rudder_deg| (held until steady, the
+    criterion of spiral_test); then the rudder returns to zero and the yaw rate is followed until it
+    is steady again. A course-stable ship ends with r = 0 on both sides; an unstable one keeps a
+    residual turn on each side. ``series`` (index t_s from the rudder's return, column ``side``)
+    holds both runs; ``points`` one row per side. Metrics: ``residual_yaw_rate_port_deg_s``,
+    ``residual_yaw_rate_starboard_deg_s``, their difference ``residual_difference_deg_s`` (an
+    estimate of the loop height), the steady rates before the return and the times the decay took.
+    """
+    ship, model, u_c, gear = _rate_setup(ship, speed_kn, rate_deg_s)
+    window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
+    size = abs(validate.finite("rudder_deg", rudder_deg))
+    if size == 0:
+        raise ValueError("rudder_deg must not be 0 for a pull-out (the turn before the return), "
+                         f"at most {gear.max_rudder_deg:g} deg, got {rudder_deg!r}")
+    gear.command_rad(size)
+    frames, rows, marks, metrics = [], [], {}, {}
+    for side, rudder in (("port", size), ("starboard", -size)):
+        approach = Trajectory()
+        t, state, held_turn, steady_turn = _hold_until_steady(model, approach, 0.0, _straight(u_c), u_c,
+                                                              math.radians(rudder), gear, window, tol, max_hold,
+                                                              rtol, atol)
+        marks[f"return_{side}"] = Mark(float(t), float(state[3]), float(state[4]), math.degrees(state[5]))
+        before = math.degrees(state[2])
+        decay = Trajectory()
+        t_end, state, held, steady = _hold_until_steady(model, decay, t, state, u_c, 0.0, gear, window, tol,
+                                                        max_hold, rtol, atol)
+        frame = decay.frame(sample_s)
+        frame.index = pd.Index(frame.index - t, name="t_s")
+        frame["side"] = side
+        frames.append(frame)
+        residual = math.degrees(state[2])
+        rows.append({"side": side, "rudder_deg": rudder, "r_before_deg_s": before, "r_deg_s": residual,
+                     "decay_s": held, "steady": bool(steady and steady_turn)})
+        metrics[f"residual_yaw_rate_{side}_deg_s"] = residual
+        metrics[f"turn_yaw_rate_{side}_deg_s"] = before
+        metrics[f"decay_time_{side}_s"] = float(held)
+    metrics["residual_difference_deg_s"] = (metrics["residual_yaw_rate_starboard_deg_s"]
+                                            - metrics["residual_yaw_rate_port_deg_s"])
+    settings = dict(speed_kn=speed_kn, rudder_deg=size, rate_deg_s=rate_deg_s, window_s=window,
+                    tol_deg_s=tol_deg_s, max_hold_s=max_hold)
+    trial = TrialResult("pullout", settings, pd.concat(frames), metrics, marks, L_m=ship.L_m)
+    return StabilityTrial(trial, pd.DataFrame(rows))
+
+
+DEFAULT_GAIN_S = 300.0
+DEFAULT_INTEGRAL_TIME_S = 150.0
+DEFAULT_CONTROLLER_STEP_S = 10.0
+
+
+def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERSE_RATES_DEG_S,
+                        rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, gain_s=DEFAULT_GAIN_S,
+                        integral_time_s=DEFAULT_INTEGRAL_TIME_S, controller_step_s=DEFAULT_CONTROLLER_STEP_S,
+                        window_s=STEADY_WINDOW_S, tol_deg_s=0.002, max_hold_s=MAX_HOLD_S, sample_s=5.0,
+                        rtol=RTOL, atol=ATOL):
+    """Return a StabilityTrial of the reverse (Bech) spiral: the mean rudder that holds each yaw rate.
+
+    A sampled PI controller on the yaw rate steers through the rate-limited gear: every
+    ``controller_step_s`` it sets the command ``gain_s * (e + integral(e) / integral_time_s)`` with
+    ``e = r - r_target`` (positive rudder turns to port, so a yaw rate above the target asks for
+    more port rudder), clipped to the rudder limit (the integral then stops: no wind-up). The
+    targets are held in the given order, each starting from the last. A target is settled when over
+    the last ``window_s`` the yaw rate stayed within ``tol_deg_s`` of it and the window's mean
+    rudder moved less than 0.01 deg from the window before; that window's mean rudder and yaw rate
+    are recorded. Metrics: the point lists ``rudder_deg``, ``yaw_rate_deg_s``, ``target_yaw_rate_deg_s``
+    and ``total_time_s``.
+    """
+    ship, model, u_c, gear = _rate_setup(ship, speed_kn, rate_deg_s)
+    window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
+    gain = validate.in_range("gain_s", gain_s, 1.0, 1e4, "s")
+    integral_time = validate.in_range("integral_time_s", integral_time_s, 1.0, 1e4, "s")
+    dt = validate.in_range("controller_step_s", controller_step_s, 0.1, window / 4, "s")
+    targets = [validate.in_range("yaw_rates_deg_s", x, -AUTO_LIMIT_DEG_S, AUTO_LIMIT_DEG_S, "deg/s")
+               for x in np.atleast_1d(yaw_rates_deg_s).tolist()]
+    if not targets:
+        raise ValueError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
+    limit = math.radians(gear.max_rudder_deg)
+    per_window = max(int(round(window / dt)), 2)
+    trajectory = Trajectory()
+    t, state, integral = 0.0, _straight(u_c), 0.0
+    rows = []
+    for target_deg in targets:
+        target = math.radians(target_deg)
+        start, rudders, rates, last_mean, settled, saturated = t, [], [], None, False, 0
+        while t - start < max_hold:
+            error = state[2] - target
+            command = gain * (error + integral / integral_time)
+            if abs(command) < limit:
+                integral += error * dt
+            else:
+                command = math.copysign(limit, command)
+                saturated += 1
+            t, state, _ = run_phase(model, trajectory, t, state, Phase(t + dt, u_c, command, gear),
+                                    rtol=rtol, atol=atol)
+            rudders.append(state[6])
+            rates.append(state[2])
+            if len(rudders) == per_window:
+                mean = float(np.mean(rudders))
+                near = max(abs(x - target) for x in rates) < tol
+                if near and last_mean is not None and abs(mean - last_mean) < math.radians(0.01):
+                    settled = True
+                    break
+                if saturated == per_window and abs(rates[-1] - rates[0]) < tol:
+                    raise ValueError(
+                        f"yaw_rates_deg_s: the full rudder ({gear.max_rudder_deg:g} deg) holds only "
+                        f"{math.degrees(rates[-1]):.3f} deg/s, not the target {target_deg:g} deg/s; "
+                        f"choose yaw rates this ship can turn at")
+                last_mean, rudders, rates, saturated = mean, [], [], 0
+        rows.append({"target_r_deg_s": target_deg, "r_deg_s": math.degrees(float(np.mean(rates))),
+                     "rudder_deg": math.degrees(float(np.mean(rudders))), "hold_s": t - start,
+                     "steady": settled})
+    points = pd.DataFrame(rows)
+    metrics = {"rudder_deg": points["rudder_deg"].tolist(), "yaw_rate_deg_s": points["r_deg_s"].tolist(),
+               "target_yaw_rate_deg_s": points["target_r_deg_s"].tolist(), "total_time_s": float(t)}
+    settings = dict(speed_kn=speed_kn, yaw_rates_deg_s=targets, rate_deg_s=rate_deg_s, gain_s=gain,
+                    integral_time_s=integral_time, controller_step_s=dt, window_s=window, tol_deg_s=tol_deg_s)
+    trial = TrialResult("reverse_spiral", settings, trajectory.frame(sample_s), metrics, L_m=ship.L_m)
+    return StabilityTrial(trial, points)
