@@ -127,29 +127,27 @@ def _is_stable(model, u_c, u, v, r, delta):
     return bool(np.max(np.linalg.eigvals(jac).real) < 0)
 
 
-def _continue(model, u_c, targets, max_rudder_rad, auto):
-    """Return {r: solution} along one side of the curve, stepping outward from r = 0 (rad/s).
+def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
+    """Return {r: solution} along one side (side = -1 port, +1 starboard), stepping out from r = 0.
 
-    ``targets`` are the yaw rates wanted on this side, all of one sign (or zero). With ``auto`` the
+    ``magnitudes`` are the sizes of the yaw rates wanted on this side (rad/s). With ``auto`` the
     walk goes on, in CURVE_STEP_DEG_S steps, until the rudder passes its limit or no steady turn
-    exists any more; otherwise a target without a steady turn raises ValueError.
+    exists any more; otherwise a wanted yaw rate without a steady turn raises ValueError.
     """
-    step = math.radians(CURVE_STEP_DEG_S)
-    sign = 1.0 if max(targets, key=abs, default=0.0) >= 0 else -1.0
-    far = math.radians(AUTO_LIMIT_DEG_S) if auto else max((abs(t) for t in targets), default=0.0)
-    grid = np.arange(0.0, far + 1e-15, step)
-    grid = np.union1d(grid, [abs(t) for t in targets])
+    far = math.radians(AUTO_LIMIT_DEG_S) if auto else max(magnitudes, default=0.0)
+    grid = np.union1d(np.arange(0.0, far + 1e-15, math.radians(CURVE_STEP_DEG_S)), magnitudes)
     found, guess = {}, np.array([1.0, 0.0, 0.0])
     for magnitude in grid:
-        r = sign * float(magnitude)
+        r = side * float(magnitude)
         solution = _solve_steady(model, u_c, r, guess)
         if solution is None or abs(solution[2]) > max_rudder_rad:
             if auto:
                 break
+            reach = math.degrees(side * grid[max(len(found) - 1, 0)])
             raise ValueError(
                 f"yaw_rates_deg_s: no steady turn at r = {math.degrees(r):.4g} deg/s with the rudder "
                 f"within +-{math.degrees(max_rudder_rad):g} deg; the steady yaw rates of this ship "
-                f"reach about {math.degrees(sign * grid[max(len(found) - 1, 0)]):.3g} deg/s on this side")
+                f"reach about {reach:.3g} deg/s on this side")
         found[r] = solution
         guess = solution
     return found
@@ -212,10 +210,9 @@ def steady_turn_curve(ship=None, speed_kn=15.0, yaw_rates_deg_s=None, max_rudder
             raise ValueError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
     solutions = {}
     for side in (-1.0, 1.0):
-        wanted = [t for t in targets if t * side > 0]
-        if auto or wanted or not solutions:
-            side_targets = wanted if wanted else ([0.0] if not auto else [side * 1e-300])
-            solutions.update(_continue(model, u_c, side_targets, max_rudder, auto))
+        wanted = [abs(t) for t in targets if t * side >= 0]
+        if auto or wanted:
+            solutions.update(_continue(model, u_c, side, wanted, max_rudder, auto))
     # The dense walk serves the folds and the zero-rudder turns; the table keeps the asked-for rates.
     walk = sorted(solutions)
     r_walk = np.array(walk)
@@ -279,6 +276,21 @@ class StabilityTrial:
         return self.trial.marks
 
 
+def is_steady(t_s, r_deg_s, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S):
+    """Return True if a sampled yaw rate is steady: |r(t_end) - r(t_end - window_s)| < tol_deg_s.
+
+    The value window_s before the last sample is interpolated linearly between samples; a record
+    shorter than window_s is never steady. This is the criterion every trial here applies at the
+    end of each window.
+    """
+    t = np.asarray(t_s, dtype=float)
+    r = np.asarray(r_deg_s, dtype=float)
+    if t[-1] - t[0] < window_s:
+        return False
+    then = np.interp(t[-1] - window_s, t, r)
+    return bool(abs(r[-1] - then) < tol_deg_s)
+
+
 def _check_steadiness(window_s, tol_deg_s, max_hold_s):
     """Return the validated steadiness criterion (window in s, tolerance in rad/s, time limit in s)."""
     window = validate.in_range("window_s", window_s, 10.0, 3600.0, "s")
@@ -290,8 +302,8 @@ def _check_steadiness(window_s, tol_deg_s, max_hold_s):
 def _hold_until_steady(model, trajectory, t, state, u_c, command, gear, window, tol, max_hold, rtol, atol):
     """Hold a rudder command until the yaw rate is steady; return (t, state, time held, steady).
 
-    Steady: the yaw rate changed by less than ``tol`` (rad/s) over the last ``window`` seconds,
-    checked at the end of every window after the rudder has reached its command.
+    Steady (as in is_steady): the yaw rate changed by less than ``tol`` (rad/s) over the last
+    ``window`` seconds, checked at the end of every window after the rudder has reached its command.
     """
     start = t
     r_before = None

@@ -9,7 +9,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 EXPECTED = ["01_free_fall", "02_ball_path", "03_linear_model", "04_nonlinear_abs_model",
-            "05_sideslip_penalty", "06_circle_test", "07_zigzag_test", "m1_full_scale_trial",
+            "05_sideslip_penalty", "06_circle_test", "07_zigzag_test", "08_course_stability", "m1_full_scale_trial",
             "m2_own_problem", "m3_report"]
 
 
