@@ -14,7 +14,7 @@ the curve is solved with the yaw rate as the parameter. The trials measure the s
 Sign convention as everywhere in the course: positive rudder turns to port, so ``r < 0``.
 """
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
@@ -71,8 +71,9 @@ class SteadyTurnCurve:
     folds: tuple
     zero_rudder_deg_s: tuple
     speed_kn: float
-    ship: object = None
-    walk: tuple = ()  # ((r in rad/s, [u/u_c, v/u_c, delta]), ...): the dense continuation, ascending r
+    ship: object = field(default=None, repr=False)
+    # ((r in rad/s, [u/u_c, v/u_c, delta]), ...): the dense continuation in ascending r
+    walk: tuple = field(default=(), repr=False)
 
     def yaw_rates_at(self, rudder_deg):
         """Return the yaw rates (deg/s, ascending) of every steady turn at rudder_deg on the curve."""
