@@ -22,8 +22,7 @@ from scipy.optimize import brentq, fsolve
 
 from . import validate
 from .abs_model import prepare
-from .maneuvers import Mark, TrialResult
-from .rudder import SteeringGear
+from .maneuvers import Mark, TrialResult, _initial_state, _setup
 from .ship import ship_or_default
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
 from .units import DEFAULT_RUDDER_RATE_DEG_S, knots_to_m_s
@@ -34,10 +33,18 @@ from .units import DEFAULT_RUDDER_RATE_DEG_S, knots_to_m_s
 # turning points (120 s windows left errors of 0.004 deg/s, 300 s windows 0.0003 deg/s).
 STEADY_WINDOW_S = 300.0
 STEADY_TOL_DEG_S = 0.0002
-MAX_HOLD_S = 20000.0
+MAX_HOLD_S = 20000.0  # a step that is not steady after this long is recorded as not steady
 # Two legs of a direct spiral that differ by more than this at one rudder angle (deg/s) are on
 # different branches: 50 times the steadiness tolerance, far below any branch-to-branch distance.
-HYSTERESIS_DEG_S = 0.01  # a step that is not steady after this long is recorded as not steady
+HYSTERESIS_DEG_S = 0.01
+
+# The reverse spiral's PI controller and its settling rule. Higher gains (500 s / 100 s and up)
+# start a limit cycle with the rate-limited gear on the unstable branch.
+DEFAULT_GAIN_S = 300.0
+DEFAULT_INTEGRAL_TIME_S = 150.0
+DEFAULT_CONTROLLER_STEP_S = 10.0
+REVERSE_TOL_DEG_S = 0.002  # the yaw rate stays this close to its target over the window
+REVERSE_RUDDER_SETTLE_DEG = 0.01  # and the window's mean rudder moves less than this
 
 # Continuation of the steady-turn curve: the largest step in yaw rate between two solves.
 CURVE_STEP_DEG_S = 0.005
@@ -326,18 +333,6 @@ def _steady_row(leg, rudder_deg, state, held, steady):
             "hold_s": float(held), "steady": bool(steady)}
 
 
-def _rate_setup(ship, speed_kn, rate_deg_s):
-    """Return (ship, model, u_c, gear) after checking the common inputs."""
-    ship = ship_or_default(ship)
-    u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
-    return ship, prepare(ship), u_c, SteeringGear(rate_deg_s=rate_deg_s)
-
-
-def _straight(u_c):
-    """Return the state of a straight run at u = u_c with the rudder amidships."""
-    return np.array([u_c, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
-
-
 def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_DEG,
                 rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S,
                 max_hold_s=MAX_HOLD_S, sample_s=5.0, rtol=RTOL, atol=ATOL):
@@ -358,7 +353,7 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
     of the two legs' yaw rates at zero rudder (NaN if the sequence misses 0); ``total_time_s``;
     and the point lists ``rudder_deg``, ``yaw_rate_deg_s`` (both legs, in trial order).
     """
-    ship, model, u_c, gear = _rate_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     steps = [float(x) for x in np.atleast_1d(rudder_steps_deg).tolist()]
     for x in steps:
@@ -370,7 +365,7 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
     first, back = ("down", "up") if diffs[0] < 0 else ("up", "down")
     sequence = [(first, x) for x in steps] + [(back, x) for x in steps[-2::-1]]
     trajectory = Trajectory()
-    t, state = 0.0, _straight(u_c)
+    t, state = 0.0, _initial_state(u_c)
     rows, starts = [], []
     for leg, rudder in sequence:
         starts.append(t)
@@ -436,7 +431,7 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
     ``residual_yaw_rate_starboard_deg_s``, their difference ``residual_difference_deg_s`` (an
     estimate of the loop height), the steady rates before the return and the times the decay took.
     """
-    ship, model, u_c, gear = _rate_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     size = abs(validate.finite("rudder_deg", rudder_deg))
     if size == 0:
@@ -446,7 +441,7 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
     frames, rows, marks, metrics = [], [], {}, {}
     for side, rudder in (("port", size), ("starboard", -size)):
         approach = Trajectory()
-        t, state, held_turn, steady_turn = _hold_until_steady(model, approach, 0.0, _straight(u_c), u_c,
+        t, state, held_turn, steady_turn = _hold_until_steady(model, approach, 0.0, _initial_state(u_c), u_c,
                                                               math.radians(rudder), gear, window, tol, max_hold,
                                                               rtol, atol)
         marks[f"return_{side}"] = Mark(float(t), float(state[3]), float(state[4]), math.degrees(state[5]))
@@ -472,15 +467,11 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
     return StabilityTrial(trial, pd.DataFrame(rows))
 
 
-DEFAULT_GAIN_S = 300.0
-DEFAULT_INTEGRAL_TIME_S = 150.0
-DEFAULT_CONTROLLER_STEP_S = 10.0
-
 
 def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERSE_RATES_DEG_S,
                         rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, gain_s=DEFAULT_GAIN_S,
                         integral_time_s=DEFAULT_INTEGRAL_TIME_S, controller_step_s=DEFAULT_CONTROLLER_STEP_S,
-                        window_s=STEADY_WINDOW_S, tol_deg_s=0.002, max_hold_s=MAX_HOLD_S, sample_s=5.0,
+                        window_s=STEADY_WINDOW_S, tol_deg_s=REVERSE_TOL_DEG_S, max_hold_s=MAX_HOLD_S, sample_s=5.0,
                         rtol=RTOL, atol=ATOL):
     """Return a StabilityTrial of the reverse (Bech) spiral: the mean rudder that holds each yaw rate.
 
@@ -494,7 +485,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
     are recorded. Metrics: the point lists ``rudder_deg``, ``yaw_rate_deg_s``, ``target_yaw_rate_deg_s``
     and ``total_time_s``.
     """
-    ship, model, u_c, gear = _rate_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     gain = validate.in_range("gain_s", gain_s, 1.0, 1e4, "s")
     integral_time = validate.in_range("integral_time_s", integral_time_s, 1.0, 1e4, "s")
@@ -506,7 +497,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
     limit = math.radians(gear.max_rudder_deg)
     per_window = max(int(round(window / dt)), 2)
     trajectory = Trajectory()
-    t, state, integral = 0.0, _straight(u_c), 0.0
+    t, state, integral = 0.0, _initial_state(u_c), 0.0
     rows = []
     for target_deg in targets:
         target = math.radians(target_deg)
@@ -526,7 +517,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
             if len(rudders) == per_window:
                 mean = float(np.mean(rudders))
                 near = max(abs(x - target) for x in rates) < tol
-                if near and last_mean is not None and abs(mean - last_mean) < math.radians(0.01):
+                if near and last_mean is not None and abs(mean - last_mean) < math.radians(REVERSE_RUDDER_SETTLE_DEG):
                     settled = True
                     break
                 if saturated == per_window and abs(rates[-1] - rates[0]) < tol:
