@@ -20,8 +20,6 @@ EXAMPLE_NAMES = {
     "big.csv": "the scratch record the records benchmark writes and deletes",
     "nbgrader_config.py": "the config file an instructor's nbgrader course folder holds (README, test_nbgrader)",
 }
-# Documents that parallel branches add; the lead empties this set once they are merged.
-ADDED_BY_OTHER_BRANCHES = {"08_course_stability.ipynb"}
 
 # A path-like word ending in a document suffix, not part of a longer path, glob or URL.
 DOCUMENT = re.compile(r"(?<![\w./*-])((?:\.\./)*(?:[\w.-]+/)*[\w-][\w.-]*\.(?:md|ipynb|toml|csv|py|txt))(?![\w/])")
@@ -68,7 +66,7 @@ def dangling_documents(texts):
         for match in DOCUMENT.finditer(text):
             ref = match.group(1)
             name = Path(ref).name
-            if name in EXAMPLE_NAMES or name in created or name in ADDED_BY_OTHER_BRANCHES:
+            if name in EXAMPLE_NAMES or name in created:
                 continue
             if "/" in ref:
                 found = (ROOT / ref).exists() or ((ROOT / file).parent / ref).exists()
@@ -133,7 +131,7 @@ def test_markdown_links_in_notebooks_resolve():
             if cell["cell_type"] != "markdown":
                 continue
             for target in link.findall("".join(cell["source"])):
-                if "://" in target or Path(target).name in ADDED_BY_OTHER_BRANCHES:
+                if "://" in target:
                     continue
                 if not ((ROOT / file).parent / target).exists():
                     missing.append((file, target))
