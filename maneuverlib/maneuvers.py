@@ -16,8 +16,24 @@ from .abs_model import accelerations, prepare
 from .geometry import overshoot_angles, turning_geometry
 from .rudder import SteeringGear
 from .ship import ship_or_default
-from .simulate import ATOL, RTOL, Crossing, Phase, Trajectory, run_phase
+from .simulate import ATOL, RTOL, U_MIN_M_S, Crossing, Phase, Trajectory, run_phase
 from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_SPEED_KN, MIN_SPEED_KN, knots_to_m_s, rudder_range_text
+
+# Time limits follow the ship: they are counted in L/V, the time to sail one ship length, so that
+# every speed of the course's range (0.5-30 kn) has the same room; the ABS model's motion at a
+# steady speed is the same in t' = t V / L (docs/model.md §8).
+TURN_LIMIT_LV = 300.0          # circle: execute to the end of the run, at most
+ZIGZAG_PHASE_LIMIT_LV = 200.0  # zig-zag: one reversal to the next, at most
+INITIAL_TURNING_LIMIT_LV = 100.0
+CRASH_STOP_LIMIT_LV = 3000.0   # counted with the slower of approach and astern speed
+# Largest step of the crash stop, in units of U_MIN L / V^2 (the time a deceleration of V^2 / L
+# takes to remove the last U_MIN of speed, V the astern command): 0.5 s at -15 kn for the VLCC;
+# shorter steps for a stronger astern command, longer ones for a weaker one.
+CRASH_STOP_STEP = 8.5
+# Steady turn (docs/model.md §9): over the last STEADY_WINDOW_LV, the yaw rate and the speed each
+# vary by less than STEADY_TOLERANCE of their final value.
+STEADY_WINDOW_LV = 5.0
+STEADY_TOLERANCE = 1e-3
 
 
 @dataclass(frozen=True)
@@ -55,11 +71,44 @@ def _setup(ship, speed_kn, rate_deg_s):
     return ship, prepare(ship), knots_to_m_s(speed), gear
 
 
+def _l_over_v(ship, u_c):
+    """Return L/V in s: the time to sail one ship length at u_c (m/s)."""
+    return ship.L_m / u_c
+
+
+def _turn_failure(ship, speed_kn, rudder_deg, wanted, turned_deg, target_deg, elapsed_s, l_over_v, what):
+    """Return the message of a turn that did not reach target_deg: the wrong side (with the neutral
+    rudder) or too slow. ``wanted`` is -1 for port, +1 starboard; turned_deg is signed to that side."""
+    side = _side(wanted)
+    if turned_deg < 0:
+        neutral = neutral_rudder(ship, speed_kn).rudder_deg
+        bound = f"{'>' if wanted < 0 else '<'} {neutral:+.2f} deg"
+        if (rudder_deg - neutral) * -wanted > 0:  # positive rudder turns to port (wanted = -1)
+            return (f"with {rudder_deg:+g} deg rudder the ship turns to {_side(-wanted)}: it is "
+                    f"course-unstable, and this rudder, only {abs(rudder_deg - neutral):.2f} deg to {side} "
+                    f"of the neutral rudder {neutral:+.2f} deg, cannot turn it to {side}; use a larger "
+                    f"|rudder_deg| ({what})")
+        return (f"with {rudder_deg:+g} deg rudder the ship turns to {_side(-wanted)}: the neutral rudder "
+                f"is {neutral:+.2f} deg, so a {side} turn needs rudder_deg {bound} ({what})")
+    return (f"the heading changed only {turned_deg:.1f} deg of {target_deg:g} deg to {side} in "
+            f"{elapsed_s:.0f} s ({elapsed_s / l_over_v:.0f} L/V) with {rudder_deg:+g} deg rudder ({what})")
+
+
+def _steadiness(trajectory, t_end, window_s):
+    """Return (yaw-rate change, speed change) over [t_end - window_s, t_end], each as a fraction of
+    its value at t_end: (max - min) / |final| of r and of U = sqrt(u^2 + v^2)."""
+    t = np.linspace(max(t_end - window_s, trajectory.pieces[0][0]), t_end, 201)
+    states = np.array([trajectory.state_at(x) for x in t])
+    r, speed = states[:, 2], np.hypot(states[:, 0], states[:, 1])
+    r_change = np.ptp(r) / abs(r[-1]) if r[-1] != 0 else math.inf
+    return float(r_change), float(np.ptp(speed) / speed[-1])
+
+
 def _turning_command(gear, rudder_deg, trial):
     """Return (command in rad, turn): turn = -1 for a port turn (heading decreasing), +1 starboard."""
     command = gear.command_rad(rudder_deg)
     if command == 0:
-        raise ValueError(f"rudder_deg must not be 0 for {trial} (the limits are "
+        raise validate.InputError(f"rudder_deg must not be 0 for {trial} (the limits are "
                          f"{rudder_range_text(gear.max_rudder_deg)}, without 0)")
     return command, (-1.0 if command > 0 else 1.0)  # positive rudder turns to port
 
@@ -88,11 +137,16 @@ def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, ra
     """
     ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
     command = gear.command_rad(rudder_deg)
-    duration = validate.in_range("duration_s", duration_s, 1.0, 36000.0, "s")
+    duration = validate.in_range("duration_s", duration_s, *validate.DURATION_RANGE_S, "s")
+    validate.sample_s("sample_s", sample_s, duration)
+    rtol, atol = validate.tolerances(rtol, atol)
     state0 = _initial_state(u_c)
     if start is not None:
-        state0[:3] = [validate.positive("start u", start[0]), validate.finite("start v", start[1]),
-                      validate.finite("start r", start[2])]
+        # A start far from the command speed leaves the model's range (u > 0): bounded near u_c.
+        u, v, r = validate.vector("start", start, 3, ("u", "v", "r"))
+        state0[:3] = [validate.in_range("start u", u, 0.1 * u_c, 2.0 * u_c, "m/s"),
+                      validate.in_range("start v", v, -0.5 * u_c, 0.5 * u_c, "m/s"),
+                      validate.in_range("start r", r, -u_c / ship.L_m, u_c / ship.L_m, "rad/s")]
     trajectory = Trajectory()
     t, state, _ = run_phase(model, trajectory, 0.0, state0, Phase(duration, u_c, command, gear),
                             rtol=rtol, atol=atol)
@@ -106,7 +160,7 @@ def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, ra
 
 
 def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
-                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, duration_s=1200.0, sample_s=1.0, rtol=RTOL,
+                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, duration_s=None, sample_s=1.0, rtol=RTOL,
                 atol=ATOL):
     """Return a TrialResult of a turning circle: straight until execute_s, then rudder_deg.
 
@@ -116,11 +170,30 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     ``steady_speed_ratio``, ``steady_drift_deg`` (atan2(-v, u), signed), ``steady_yaw_rate_deg_s``
     (signed) and ``steady_turning_diameter_m`` (2 U/|r|). Transfer and tactical diameter are
     positive towards the side of the turn; the result's ``turn_side`` says which side.
+
+    The turn is steady when, over the last 5 L/V (L/V: time to sail one ship length), the yaw
+    rate and the speed each vary by less than 0.1 % of their final value (docs/model.md §9).
+    ``duration_s=None`` (default) runs until the heading has turned 360 deg and the turn is steady,
+    at most 300 L/V after execute; a given ``duration_s`` runs exactly that long. Either way the
+    metrics ``steady_yaw_rate_change_pct`` and ``steady_speed_change_pct`` report the residual
+    change over that last window.
     """
     ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
     command, turn = _turning_command(gear, rudder_deg, "a turning circle")
-    execute = validate.in_range("execute_s", execute_s, 0.0, 3600.0, "s")
-    duration = validate.in_range("duration_s", duration_s, execute + 60.0, 36000.0, "s")
+    execute = validate.in_range("execute_s", execute_s, *validate.EXECUTE_RANGE_S, "s")
+    l_over_v = _l_over_v(ship, u_c)
+    if duration_s is None:
+        duration = None
+        t_end = execute + TURN_LIMIT_LV * l_over_v
+    else:
+        low, high = validate.DURATION_RANGE_S
+        duration = validate.in_range("duration_s", duration_s, max(low, 60.0), high, "s")
+        if execute > duration - 60.0:
+            raise validate.InputError(f"execute_s must be between 0 and {duration - 60.0:g} s "
+                                      f"(60 s before duration_s = {duration:g} s), got {execute_s!r}")
+        t_end = duration
+    validate.sample_s("sample_s", sample_s, 0.0)
+    rtol, atol = validate.tolerances(rtol, atol)
 
     trajectory = Trajectory()
     state = _initial_state(u_c)
@@ -131,15 +204,30 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     x_e, y_e, psi_e = state[3], state[4], state[5]
     watch = [Crossing(f"turned_{angle}", _heading_change(psi_e, turn, angle), 0)
              for angle in (10, 90, 180, 360)]
+    # Without a duration the turn phase stops at 360 deg and is then extended window by window.
+    stop = watch.pop() if duration is None else None
     t, state, _ = run_phase(model, trajectory, t, state,
-                            Phase(duration, u_c, command, gear, watch=tuple(watch)), rtol=rtol, atol=atol)
+                            Phase(t_end, u_c, command, gear, watch=tuple(watch), stop=stop),
+                            rtol=rtol, atol=atol)
+    window = STEADY_WINDOW_LV * l_over_v
+    change = _steadiness(trajectory, t, window)
+    while duration is None and max(change) >= STEADY_TOLERANCE and t < t_end:
+        t, state, _ = run_phase(model, trajectory, t, state,
+                                Phase(min(t + window, t_end), u_c, command, gear), rtol=rtol, atol=atol)
+        change = _steadiness(trajectory, t, window)
     marks = {"execute": _mark(execute, trajectory.state_at(execute))}
     hits = {}
     for angle in (90, 180):
         hit = trajectory.first(f"turned_{angle}")
         if hit is None:
-            raise ValueError(f"the heading did not change by {angle} deg within duration_s = "
-                             f"{duration:g} s; increase duration_s")
+            turned = math.degrees(turn * (state[5] - psi_e))
+            if duration is not None and turned > 0:
+                raise validate.InputError(
+                    f"the heading changed only {turned:.1f} deg of the {angle} deg needed within duration_s = "
+                    f"{duration:g} s; increase duration_s (at most {validate.DURATION_RANGE_S[1]:g} s) or "
+                    f"leave it None to run until the turn is steady")
+            raise validate.InputError(_turn_failure(ship, speed_kn, rudder_deg, turn, turned, angle,
+                                                    t - execute, l_over_v, "a turning circle"))
         hits[angle] = hit
         marks[f"turned_{angle}"] = _mark(*hit)
     (t90, s90), (t180, s180) = hits[90], hits[180]
@@ -152,9 +240,12 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
         steady_drift_deg=math.degrees(math.atan2(-v, u)),
         steady_yaw_rate_deg_s=math.degrees(r),
         steady_turning_diameter_m=2 * speed / abs(r),
+        steady_yaw_rate_change_pct=100 * change[0],
+        steady_speed_change_pct=100 * change[1],
     )
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, execute_s=execute,
-                    rate_deg_s=rate_deg_s, duration_s=duration)
+                    rate_deg_s=rate_deg_s, duration_s=t)
+    validate.sample_s("sample_s", sample_s, t)
     return TrialResult("circle", settings, trajectory.frame(sample_s),
                        {k: float(v) for k, v in metrics.items()}, marks, L_m=ship.L_m,
                        turn_side=_side(turn))
@@ -179,18 +270,20 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
     command = gear.command_rad(rudder_deg)
     if command <= 0:
-        raise ValueError(f"rudder_deg must be > 0 for a zig-zag (first rudder to port), "
-                         f"at most {gear.max_rudder_deg:g} deg, got {rudder_deg!r}")
-    heading_deg = validate.in_range("heading_deg", heading_deg, 1.0, 90.0, "deg")
+        raise validate.InputError(f"rudder_deg must be > 0 for a zig-zag (first rudder to port), "
+                                  f"at most {gear.max_rudder_deg:g} deg, got {rudder_deg!r}")
+    heading_deg = validate.in_range("heading_deg", heading_deg, *validate.HEADING_RANGE_DEG, "deg")
     check = math.radians(heading_deg)
-    reversals = int(validate.in_range("reversals", reversals, 1, 20))
+    reversals = validate.integer("reversals", reversals, *validate.REVERSALS_RANGE)
+    validate.sample_s("sample_s", sample_s, 0.0)
+    rtol, atol = validate.tolerances(rtol, atol)
+    l_over_v = _l_over_v(ship, u_c)
     trajectory = Trajectory()
     state = _initial_state(u_c)
     t, psi0 = 0.0, 0.0
     side = -1.0  # positive rudder turns to port: the heading decreases first
     reversal_times, extremes, marks = [], [], {"execute": _mark(0.0, state)}
     yaw_extreme = Crossing("yaw_extreme", lambda _t, y: y[2], 0)
-    t_limit = 20000.0
     for k in range(reversals + 1):
         last = k == reversals
         if last:  # after the last reversal, run just to the heading's extreme
@@ -198,11 +291,16 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
         else:     # the next reversal: the heading has changed by heading_deg to this side
             stop = Crossing("reversal", _heading_change(psi0, side, heading_deg), int(side))
         trajectory.crossings.pop("yaw_extreme", None)
-        phase = Phase(t_limit, u_c, command, gear, watch=(yaw_extreme,) if k > 0 else (), stop=stop)
+        t_start, psi_start = t, state[5]
+        phase = Phase(t + ZIGZAG_PHASE_LIMIT_LV * l_over_v, u_c, command, gear,
+                      watch=(yaw_extreme,) if k > 0 else (), stop=stop)
         t, state, stopped = run_phase(model, trajectory, t, state, phase, rtol=rtol, atol=atol)
         if not stopped:
-            raise ValueError("the zig-zag did not reach its check heading; the rudder is too small "
-                             "to turn this ship against its instability")
+            turned = math.degrees(side * (state[5] - psi_start))
+            what = (f"the zig-zag {rudder_deg:g}/{heading_deg:g} did not reach its check heading "
+                    f"{-side * heading_deg:+g} deg (+ = port) after reversal {k}")
+            raise validate.InputError(_turn_failure(ship, speed_kn, math.degrees(command), side, turned,
+                                                    heading_deg, t - t_start, l_over_v, what))
         if k > 0:
             # The yaw rate passes zero once between two reversals: that is the heading's extreme.
             hits = trajectory.crossings.get("yaw_extreme", [])
@@ -226,6 +324,7 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=heading_deg,
                     rate_deg_s=rate_deg_s, reversals=reversals)
+    validate.sample_s("sample_s", sample_s, t)
     return TrialResult("zigzag", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m,
                        turn_side="port")
 
@@ -236,13 +335,18 @@ def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=
     heading has changed heading_deg, and ``time_s`` to get there (IMO initial turning ability)."""
     ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
     command, turn = _turning_command(gear, rudder_deg, "an initial turning test")
-    change = validate.in_range("heading_deg", heading_deg, 1.0, 90.0, "deg")
+    change = validate.in_range("heading_deg", heading_deg, *validate.HEADING_RANGE_DEG, "deg")
+    rtol, atol = validate.tolerances(rtol, atol)
+    l_over_v = _l_over_v(ship, u_c)
     trajectory = Trajectory()
     stop = Crossing("turned", _heading_change(0.0, turn, change), 0)
     t, state, stopped = run_phase(model, trajectory, 0.0, _initial_state(u_c),
-                                  Phase(3600.0, u_c, command, gear, stop=stop), rtol=rtol, atol=atol)
+                                  Phase(INITIAL_TURNING_LIMIT_LV * l_over_v, u_c, command, gear, stop=stop),
+                                  rtol=rtol, atol=atol)
     if not stopped:
-        raise ValueError(f"the heading did not change by {change:g} deg within an hour")
+        turned = math.degrees(turn * state[5])
+        raise validate.InputError(_turn_failure(ship, speed_kn, rudder_deg, turn, turned, change, t, l_over_v,
+                                                "an initial turning test"))
     metrics = {"distance_m": trajectory.track_length_m(), "time_s": t}
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=change, rate_deg_s=rate_deg_s)
     return TrialResult("initial_turning", settings, trajectory.frame(1.0), metrics,
@@ -274,7 +378,8 @@ def neutral_rudder(ship=None, speed_kn=15.0):
 
     solution, info, ok, message = fsolve(residual, [u_c, 0.0, 0.0], full_output=True, xtol=1e-13)
     if ok != 1:
-        raise RuntimeError(f"no steady straight course found: {message}")
+        raise validate.InputError(f"no steady straight course found at speed_kn = {speed_kn!r} for this "
+                                  f"ship: {message}")
     u, v, delta = solution
     return NeutralRudder(math.degrees(delta), float(u), float(v))
 
@@ -289,12 +394,18 @@ def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL
     """
     ship, model, u_c, gear = _setup(ship, speed_kn, None)
     astern = validate.in_range("astern_command_kn", astern_command_kn, -MAX_SPEED_KN, -MIN_SPEED_KN, "kn")
+    rtol, atol = validate.tolerances(rtol, atol)
+    # The limit follows the slower of the two speeds; near rest (u << |u_c|) the deceleration
+    # scales with the astern command's square, and so does the step that cannot overshoot u = 0.
+    astern_m_s = knots_to_m_s(-astern)
     trajectory = Trajectory()
     # Short steps: no stage of an integrator step may reach u <= 0 before the rest event fires.
-    phase = Phase(7200.0, knots_to_m_s(astern), 0.0, gear, end_at_rest=True, max_step=0.5)
+    phase = Phase(CRASH_STOP_LIMIT_LV * _l_over_v(ship, min(u_c, astern_m_s)), -astern_m_s, 0.0, gear,
+                  end_at_rest=True, max_step=CRASH_STOP_STEP * U_MIN_M_S * ship.L_m / astern_m_s**2)
     t, state, stopped = run_phase(model, trajectory, 0.0, _initial_state(u_c), phase, rtol=rtol, atol=atol)
     if not stopped:
-        raise ValueError("the ship did not stop within two hours; use a stronger astern_command_kn")
+        raise validate.InputError(f"the ship did not stop within {t:.0f} s ({CRASH_STOP_LIMIT_LV:g} L/V); "
+                                  f"use a stronger astern_command_kn (got {astern_command_kn!r} kn)")
     metrics = {"track_reach_m": trajectory.track_length_m(), "head_reach_m": float(state[3]),
                "lateral_deviation_m": float(state[4]), "time_to_stop_s": float(t)}
     settings = dict(speed_kn=speed_kn, astern_command_kn=astern)

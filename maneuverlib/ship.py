@@ -9,8 +9,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import validate
-from .datafiles import check_keys, data_path, entry_value, number, read_toml
-from .units import KNOT_M_S
+from .datafiles import check_fields, check_keys, data_path, entry_unit, entry_value, number, read_toml
+from .units import KNOT_M_S, MAX_SPEED_KN, MIN_SPEED_KN
 
 SURGE_NAMES = ("Xup", "Xvr", "Xvv", "Xdd", "Xrr", "Xvvn", "Xddnn")
 SWAY_NAMES = ("Yvp", "Ys", "Yv", "Yvv", "Yr", "Ydr", "Yvr", "Yrp", "Yd", "Ydn", "Yrn", "Yvn",
@@ -19,6 +19,22 @@ YAW_NAMES = ("Nrp", "Ns", "Nv", "Nvv", "Nr", "Nrr", "Nrn", "Nvr", "Nvp", "Nd", "
              "Nvvn", "Ndr", "Nsn")
 DERIVATIVE_NAMES = SURGE_NAMES + SWAY_NAMES + YAW_NAMES
 PARTICULAR_NAMES = ("L", "B", "m_prime", "Iz_prime", "xG", "rho", "approach_speed")
+
+# Each particular of the file: (Ship field, unit it is converted to, plausible low, high). The
+# ranges keep the ship a ship (no 1e200 m hull) and every product of the model finite.
+PARTICULARS = {
+    "L": ("L_m", "m", 1.0, 600.0),
+    "B": ("B_m", "m", 0.1, 150.0),
+    "m_prime": ("m_prime", "1", 1e-4, 0.2),
+    "Iz_prime": ("Iz_prime", "1", 1e-6, 0.02),
+    "rho": ("rho_kg_m3", "kg/m^3", 900.0, 1100.0),
+    "approach_speed": ("approach_speed_kn", "kn", MIN_SPEED_KN, MAX_SPEED_KN),
+}
+FIELD_RANGES = {field: (low, high, unit) for field, unit, low, high in PARTICULARS.values()}
+# Nondimensional derivatives are of order 1e-2 (docs/model.md §7); |value| > 1 is a typing error.
+DERIVATIVE_LIMIT = 1.0
+SHIP_KEYS = ("name",)
+SHIP_OPTIONAL_KEYS = ("note",)
 
 # Named groups of derivatives for "switch some derivatives off" experiments (Exercise 5).
 DERIVATIVE_GROUPS = {
@@ -116,45 +132,110 @@ def default_ship():
     return load_ship()
 
 
-def ship_or_default(ship):
-    """Return ship, or the course's default VLCC when ship is None."""
-    return default_ship() if ship is None else ship
+def ship_or_default(ship, name="ship"):
+    """Return ship, or the course's default VLCC when ship is None; raise InputError for a non-Ship."""
+    if ship is None:
+        return default_ship()
+    if not isinstance(ship, Ship):
+        raise validate.InputError(f"{name} must be a Ship (from load_ship or modified) or None, "
+                                  f"got {type(ship).__name__} {validate._shown(ship)}")
+    return ship
 
 
 def load_ship(path=None):
     """Return the Ship described by the TOML file at path (default: the course's VLCC)."""
-    path = Path(path) if path is not None else default_ship_path()
-    doc = read_toml(path)
+    if path is None:
+        path = default_ship_path()
+    doc = read_toml(path, what="ship file")
+    path = Path(path)
     check_keys(doc, ["ship", "sources", "particulars", "derivatives"], path, "top level")
+    check_keys(doc["ship"], SHIP_KEYS, path, "ship", optional=SHIP_OPTIONAL_KEYS)
     sources = doc["sources"]
+    if not isinstance(sources, dict) or not all(isinstance(v, str) for v in sources.values()):
+        raise validate.InputError(f"{path}: [sources] must map each source's name to a text")
     check_keys(doc["particulars"], PARTICULAR_NAMES, path, "particulars")
     check_keys(doc["derivatives"], ("a", "b", "c") + DERIVATIVE_NAMES, path, "derivatives")
     for section in ("particulars", "derivatives"):
         for key, entry in doc[section].items():
             if isinstance(entry, dict) and entry.get("source") not in sources:
-                raise ValueError(f"{path}: '{key}' cites source {entry.get('source')!r}, "
-                                 f"which is not listed in [sources]")
-    p = {key: entry_value(doc["particulars"], key, path) for key in PARTICULAR_NAMES}
-    for key in ("L", "B", "m_prime", "Iz_prime", "rho", "approach_speed"):
-        if p[key] <= 0:
-            raise ValueError(f"{path}: '{key}' must be > 0 (a physical ship), got {p[key]!r}")
-    if p["xG"] != 0.0:
-        raise ValueError(f"{path}: 'xG' must be 0: the course's equations put the centre of "
-                         f"gravity at midships (docs/model.md §2), got {p['xG']!r}")
+                raise validate.InputError(f"{path}: '{key}' cites source {entry.get('source')!r}, "
+                                          f"which is not listed in [sources]")
+    fields = {}
+    for key, (field, unit, low, high) in PARTICULARS.items():
+        value = entry_value(doc["particulars"], key, path, unit=unit)
+        fields[field] = _plausible(f"{path}: '{key}'", value, low, high, unit)
+    xG = entry_value(doc["particulars"], "xG", path, unit="m")
+    if xG != 0.0:
+        raise validate.InputError(f"{path}: 'xG' must be 0: the course's equations put the centre of "
+                                  f"gravity at midships (docs/model.md §2), got {xG!r}")
     d = {}
     for key in ("a", "b", "c"):
         entry = doc["derivatives"][key]
         values = entry.get("value") if isinstance(entry, dict) else None
         if not isinstance(values, list) or len(values) != 4:
-            raise ValueError(f"{path}: '{key}' must hold a list of 4 numbers (sets 1-4)")
-        d[key] = tuple(number(v, f"{key}[{i}]", path) for i, v in enumerate(values))
-    d.update({key: entry_value(doc["derivatives"], key, path) for key in DERIVATIVE_NAMES})
+            raise validate.InputError(f"{path}: '{key}' must hold a list of 4 numbers (sets 1-4)")
+        check_fields(entry, key, path)
+        _dimensionless(entry, key, path)
+        d[key] = tuple(_derivative(f"{path}: '{key}[{i}]'", number(v, f"{key}[{i}]", path))
+                       for i, v in enumerate(values))
+    for key in DERIVATIVE_NAMES:
+        d[key] = _derivative(f"{path}: '{key}'", entry_value(doc["derivatives"], key, path, unit="1"))
     name = doc["ship"].get("name")
     if not isinstance(name, str):
-        raise ValueError(f"{path}: [ship] needs a 'name' string")
-    return Ship(name=name, L_m=p["L"], B_m=p["B"], m_prime=p["m_prime"], Iz_prime=p["Iz_prime"],
-                rho_kg_m3=p["rho"], approach_speed_kn=p["approach_speed"],
-                derivatives=Derivatives(**d))
+        raise validate.InputError(f"{path}: [ship] needs a 'name' string")
+    ship = Ship(name=name, derivatives=Derivatives(**d), **fields)
+    check_physics(ship, f"{path}: ")
+    return ship
+
+
+def _dimensionless(entry, key, path):
+    """Raise InputError unless the entry's unit is the dimensionless '1'."""
+    if entry_unit(entry, key, path) != "1":
+        raise validate.InputError(f"{path}: '{key}' is a nondimensional derivative: its unit must be "
+                                  f"'1', got {entry['unit']!r}")
+
+
+def _plausible(label, value, low, high, unit):
+    """Return value, or raise InputError naming label unless low <= value <= high."""
+    if not low <= value <= high:
+        raise validate.InputError(f"{label} = {value:g} {unit} is outside the plausible range "
+                                  f"{low:g} to {high:g} {unit}")
+    return value
+
+
+def _derivative(label, value):
+    """Return a nondimensional derivative, or raise InputError if |value| > DERIVATIVE_LIMIT."""
+    return _plausible(label, value, -DERIVATIVE_LIMIT, DERIVATIVE_LIMIT, "(nondimensional)")
+
+
+def check_physics(ship, where=""):
+    """Return ship, or raise InputError naming the derivative that makes its mass matrix non-physical.
+
+    The effective masses m' - Xup, m' - Yvp, Iz' - Nrp must be positive and the sway-yaw block
+    [[m' - Yvp, -Yrp], [-Nvp, Iz' - Nrp]] must have a positive determinant (docs/model.md §4);
+    otherwise an acceleration would point against its force, or the matrix could not be inverted.
+    """
+    d, m, iz = ship.derivatives, ship.m_prime, ship.Iz_prime
+    if not ship.B_m < ship.L_m:
+        raise validate.InputError(f"{where}the beam B = {ship.B_m:g} m must be smaller than the "
+                                  f"length L = {ship.L_m:g} m")
+    for name, inertia, label, symbol in (("Xup", m, "surge mass", "m'"), ("Yvp", m, "sway mass", "m'"),
+                                         ("Nrp", iz, "yaw inertia", "Iz'")):
+        added = getattr(d, name)
+        effective = inertia - added
+        if not effective > 1e-9 * inertia:
+            raise validate.InputError(
+                f"{where}{name} = {added:g} makes the {label} {symbol} - {name} = {effective:.4g} "
+                f"({symbol} = {inertia:g}); it must be > 0, i.e. {name} < {inertia:g} "
+                f"(docs/model.md §4)")
+    sway, yaw = m - d.Yvp, iz - d.Nrp
+    det = sway * yaw - d.Yrp * d.Nvp
+    if not det > 1e-9 * sway * yaw:
+        raise validate.InputError(
+            f"{where}Yrp = {d.Yrp:g} and Nvp = {d.Nvp:g} make the sway-yaw mass matrix singular or "
+            f"not positive definite: (m' - Yvp)(Iz' - Nrp) - Yrp Nvp = {det:.4g}; it must be > 0, "
+            f"i.e. Yrp Nvp < {sway * yaw:.4g} (docs/model.md §4)")
+    return ship
 
 
 def modified(ship, scale=None, values=None, name=None):
@@ -163,7 +244,11 @@ def modified(ship, scale=None, values=None, name=None):
     ``scale`` and ``values`` map names to numbers. A name is a derivative (``"Yv"``, ``"a"``), a
     group of :data:`DERIVATIVE_GROUPS` (``"single_screw"``), or a particular field of Ship
     (``"m_prime"``, ``"Iz_prime"``). ``scale={"nonlinear_hull": 0}`` switches a group off.
+    The result is checked as a loaded file is: plausible ranges and a physical mass matrix.
     """
+    ship = ship_or_default(ship)
+    if name is not None:
+        name = validate.text("name", name)
     derivative_changes, ship_changes = {}, {}
 
     def expand(key):
@@ -171,10 +256,19 @@ def modified(ship, scale=None, values=None, name=None):
             return DERIVATIVE_GROUPS[key]
         return (key,)
 
-    allowed_ship = ("m_prime", "Iz_prime", "L_m", "B_m", "rho_kg_m3", "approach_speed_kn")
-    for mapping, is_scale in ((scale or {}, True), (values or {}, False)):
+    allowed_ship = tuple(FIELD_RANGES)
+    known = ", ".join(DERIVATIVE_NAMES + ("a", "b", "c") + tuple(DERIVATIVE_GROUPS) + allowed_ship)
+    for label, mapping, is_scale in (("scale", scale, True), ("values", values, False)):
+        if mapping is None:
+            continue
+        if not isinstance(mapping, dict):
+            raise validate.InputError(f"{label} must be a dict of name -> number, got {validate._shown(mapping)}")
         for key, amount in mapping.items():
-            amount = validate.finite(f"value for '{key}'", amount)
+            if not isinstance(key, str) or (key not in DERIVATIVE_GROUPS and key not in DERIVATIVE_NAMES
+                                            and key not in ("a", "b", "c") and key not in allowed_ship):
+                raise validate.InputError(f"{label}: unknown derivative, group or particular "
+                                          f"{validate._shown(key)}; known: {known}")
+            amount = validate.finite(f"{label}['{key}']", amount)
             for field in expand(key):
                 if field in ("a", "b", "c"):
                     old = derivative_changes.get(field, getattr(ship.derivatives, field))
@@ -183,16 +277,15 @@ def modified(ship, scale=None, values=None, name=None):
                 elif field in DERIVATIVE_NAMES:
                     old = derivative_changes.get(field, getattr(ship.derivatives, field))
                     derivative_changes[field] = old * amount if is_scale else amount
-                elif field in allowed_ship:
+                else:
                     old = ship_changes.get(field, getattr(ship, field))
                     ship_changes[field] = old * amount if is_scale else amount
-                else:
-                    known = ", ".join(DERIVATIVE_NAMES + tuple(DERIVATIVE_GROUPS) + allowed_ship)
-                    raise KeyError(f"unknown derivative, group or particular '{key}'; known: {known}")
-    for field in ("m_prime", "Iz_prime", "L_m", "rho_kg_m3", "approach_speed_kn"):
-        if field in ship_changes and ship_changes[field] <= 0:
-            raise ValueError(f"{field} must be > 0, got {ship_changes[field]!r}")
+    for field, value in ship_changes.items():
+        low, high, unit = FIELD_RANGES[field]
+        _plausible(f"{field}", value, low, high, unit)
+    for field, value in derivative_changes.items():
+        for i, x in enumerate(value if isinstance(value, tuple) else (value,)):
+            _derivative(f"{field}[{i}]" if isinstance(value, tuple) else field, x)
     derivatives = dataclasses.replace(ship.derivatives, **derivative_changes)
     label = name or (ship.name if not (derivative_changes or ship_changes) else f"{ship.name} (modified)")
-    return dataclasses.replace(ship, derivatives=derivatives, name=label, **ship_changes)
-
+    return check_physics(dataclasses.replace(ship, derivatives=derivatives, name=label, **ship_changes))

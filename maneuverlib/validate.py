@@ -1,35 +1,119 @@
-"""Checks of user input that fail early with a message naming the parameter, its value and the range."""
+"""Checks of user input that fail early with a message naming the parameter, its value and the range.
+
+Every check raises :class:`InputError` (a ValueError), so a caller catches one type. The ranges of
+the trial options live here, once, and the library and the command line both use them.
+"""
 import math
 import numbers
+from collections.abc import Sequence
 
 from .units import MAX_SPEED_KN, MIN_SPEED_KN
 
+# Ranges of the trial options (the command line checks the same ones).
+DURATION_RANGE_S = (1.0, 36000.0)  # up to ten hours of simulated time
+EXECUTE_RANGE_S = (0.0, 3600.0)
+HEADING_RANGE_DEG = (1.0, 90.0)  # check heading of a zig-zag, heading change of the initial turning
+RATE_RANGE_DEG_S = (1e-3, 1e3)  # steering-gear rate
+SAMPLE_RANGE_S = (0.01, 600.0)
+MAX_ROWS = 1_000_000  # a sampled series longer than this is refused (about 70 MB of floats)
+RTOL_RANGE = (1e-10, 1e-2)  # below 1e-10 RK45 works at round-off; above 1e-2 metrics are meaningless
+ATOL_RANGE = (1e-14, 1e-2)
+REVERSALS_RANGE = (1, 20)
+
+
+class InputError(ValueError):
+    """Bad input: the message names the parameter (or file), the value and the allowed range."""
+
+
+def _shown(value):
+    """Return value as shown in a message: repr, cut to one short line."""
+    text = repr(value)
+    text = text.replace("\n", " ")
+    return text if len(text) <= 60 else text[:57] + "..."
+
 
 def finite(name, value):
-    """Return value as a float, or raise ValueError if it is not a finite number."""
+    """Return value as a float, or raise InputError if it is not a finite number."""
     # A string such as "15" is refused, not converted: a number typed as text is a caller's mistake.
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
+        raise InputError(f"{name} must be a finite number, got {_shown(value)}")
     return float(value)
 
 
 def positive(name, value):
-    """Return value as a float, or raise ValueError unless it is finite and > 0."""
+    """Return value as a float, or raise InputError unless it is finite and > 0."""
     number = finite(name, value)
     if number <= 0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
+        raise InputError(f"{name} must be > 0, got {_shown(value)}")
     return number
 
 
 def in_range(name, value, low, high, unit=""):
-    """Return value as a float, or raise ValueError unless low <= value <= high."""
-    number = finite(name, value)
+    """Return value as a float, or raise InputError unless low <= value <= high."""
+    suffix = f" {unit}" if unit else ""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise InputError(f"{name} must be a finite number between {low:g} and {high:g}{suffix}, "
+                         f"got {_shown(value)}")
+    number = float(value)
     if not low <= number <= high:
-        suffix = f" {unit}" if unit else ""
-        raise ValueError(f"{name} must be between {low:g} and {high:g}{suffix}, got {value!r}")
+        raise InputError(f"{name} must be between {low:g} and {high:g}{suffix}, got {_shown(value)}")
     return number
 
 
+def integer(name, value, low, high):
+    """Return value as an int, or raise InputError unless it is a whole number in [low, high]."""
+    # 2.7 is refused rather than truncated; 3.0 (a float with a whole value) is accepted.
+    if isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value) \
+            and float(value) == int(value) and low <= value <= high:
+        return int(value)
+    raise InputError(f"{name} must be a whole number from {low} to {high}, got {_shown(value)}")
+
+
 def speed_kn(name, value):
-    """Return a command speed in knots as a float, or raise ValueError outside the course's range."""
+    """Return a command speed in knots as a float, or raise InputError outside the course's range."""
     return in_range(name, value, MIN_SPEED_KN, MAX_SPEED_KN, "kn")
+
+
+def optional(check, name, value, *args):
+    """Return None when value is None, else check(name, value, *args)."""
+    return None if value is None else check(name, value, *args)
+
+
+def sample_s(name, value, span_s):
+    """Return a sampling interval in s, or raise InputError outside SAMPLE_RANGE_S or when the
+    series over span_s seconds would exceed MAX_ROWS rows."""
+    low, high = SAMPLE_RANGE_S
+    low = max(low, span_s / MAX_ROWS)
+    unit = f"s (for this run of {span_s:.0f} s)" if low > SAMPLE_RANGE_S[0] else "s"
+    return in_range(name, value, low, high, unit)
+
+
+def tolerances(rtol, atol):
+    """Return (rtol, atol) of the integrator as floats, each checked against its range."""
+    return (in_range("rtol", rtol, *RTOL_RANGE), in_range("atol", atol, *ATOL_RANGE))
+
+
+def vector(name, value, length, names=None):
+    """Return value as a tuple of length finite floats, or raise InputError naming the shape."""
+    labels = f" ({', '.join(names)})" if names else ""
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) and not hasattr(value, "__array__"):
+        raise InputError(f"{name} must be a sequence of {length} numbers{labels}, got {_shown(value)}")
+    items = list(value)
+    if len(items) != length:
+        raise InputError(f"{name} must hold {length} numbers{labels}, got {len(items)}: {_shown(value)}")
+    label = names or [str(i) for i in range(length)]
+    return tuple(finite(f"{name} {label[i]}", x) for i, x in enumerate(items))
+
+
+def boolean(name, value):
+    """Return value if it is True or False, else raise InputError."""
+    if isinstance(value, bool):
+        return value
+    raise InputError(f"{name} must be True or False, got {_shown(value)}")
+
+
+def text(name, value):
+    """Return value if it is a non-empty string, else raise InputError."""
+    if isinstance(value, str) and value.strip():
+        return value
+    raise InputError(f"{name} must be a non-empty string, got {_shown(value)}")
