@@ -17,6 +17,16 @@ from .datafiles import check_keys, data_dir, entry_value, read_toml
 
 # Tight tolerances are cheap here and make the closed-form comparisons exact to ~1e-9.
 RTOL, ATOL = 1e-10, 1e-12
+MAX_RELAXATIONS = 1e4  # g h / vt^2 above this: a ball like a feather, too slow to integrate
+# Plausible ranges of a ball's inputs: (low, high, unit). Within them every flight ends on the ground.
+BALL_RANGES = {
+    "mass_kg": (1e-4, 100.0, "kg"),
+    "diameter_m": (1e-3, 1.0, "m"),
+    "drag_coefficient": (0.01, 5.0, ""),
+    "height_m": (0.0, 1000.0, "m"),
+    "speed_kmh": (0.1, 500.0, "km/h"),
+    "elevation_deg": (0.0, 90.0, "deg"),
+}
 
 
 @dataclass(frozen=True)
@@ -140,12 +150,45 @@ def _sampled(solution, t_end, names, points=400):
 
 def _ball(case, mass_kg, diameter_m, drag_coefficient):
     """Return validated (mass, diameter, Cd): the given values, or the case's where None."""
-    def pick(given, default):
-        return default if given is None else given
+    return (_checked("mass_kg", mass_kg, case.mass_kg),
+            _checked("diameter_m", diameter_m, case.diameter_m),
+            _checked("drag_coefficient", drag_coefficient, case.drag_coefficient))
 
-    return (validate.positive("mass_kg", pick(mass_kg, case.mass_kg)),
-            validate.positive("diameter_m", pick(diameter_m, case.diameter_m)),
-            validate.positive("drag_coefficient", pick(drag_coefficient, case.drag_coefficient)))
+
+def _checked(name, given, default):
+    """Return given (or default when None) as a float within BALL_RANGES[name]."""
+    return validate.in_range(name, default if given is None else given, *BALL_RANGES[name])
+
+
+def _air(air, default):
+    """Return air (default when None) after checking that it is an Air of positive properties."""
+    if air is None:
+        return default
+    if not isinstance(air, Air):
+        raise validate.InputError(f"air must be an Air (see load_ball_cases) or None, got {validate._shown(air)}")
+    validate.in_range("air density_kg_m3", air.density_kg_m3, 0.0, 100.0, "kg/m^3")
+    validate.positive("air kinematic_viscosity_m2_s", air.kinematic_viscosity_m2_s)
+    validate.in_range("air g_m_s2", air.g_m_s2, 0.1, 100.0, "m/s^2")
+    return air
+
+
+def _check_stiffness(m, d, height_m, speed_m_s, vt, g):
+    """Raise InputError when the ball is so light for its size that its flight would take more than
+    MAX_RELAXATIONS drag time scales vt/g (the explicit integrator would need millions of steps)."""
+    apex = height_m + speed_m_s**2 / (2 * g)
+    relaxations = g * apex / vt**2
+    if relaxations > MAX_RELAXATIONS:
+        raise validate.InputError(
+            f"mass_kg = {m:g} kg is too light for diameter_m = {d:g} m: its terminal speed {vt:.3g} m/s "
+            f"would stretch the flight over {relaxations:.3g} drag time scales (at most {MAX_RELAXATIONS:g}); "
+            f"use a heavier or smaller ball")
+
+
+def _horizon(height_m, speed_m_s, vt, g):
+    """Return a time (s) by which any flight from height_m at speed_m_s has landed (terminal speed vt)."""
+    # Up and back at most 2 V/g; down at no less than min(vt, the speed reached) from the apex.
+    apex = height_m + speed_m_s**2 / (2 * g)
+    return 10.0 * (2 * speed_m_s / g + apex / max(vt, 1e-9) + math.sqrt(2 * apex / g) + vt / g) + 10.0
 
 
 def drop(mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None, air=None,
@@ -155,10 +198,16 @@ def drop(mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None, ai
     ``cd_of_reynolds`` (a function of Re) replaces the constant drag coefficient, for the extension.
     """
     default_air, case, _ = load_ball_cases()
-    air = air or default_air
+    air = _air(air, default_air)
     m, d, cd = _ball(case, mass_kg, diameter_m, drag_coefficient)
-    z0 = validate.positive("height_m", case.height_m if height_m is None else height_m)
-    rho = validate.positive("air density", air.density_kg_m3)
+    z0 = _checked("height_m", height_m, case.height_m)
+    if z0 == 0:
+        raise validate.InputError(f"height_m must be > 0 for a drop (at most {BALL_RANGES['height_m'][1]:g} m), "
+                                  f"got {height_m!r}")
+    if cd_of_reynolds is not None and not callable(cd_of_reynolds):
+        raise validate.InputError(f"cd_of_reynolds must be a function of the Reynolds number or None, "
+                                  f"got {validate._shown(cd_of_reynolds)}")
+    rho = air.density_kg_m3
     g, nu, area = air.g_m_s2, air.kinematic_viscosity_m2_s, math.pi * d**2 / 4
 
     if cd_of_reynolds is None:
@@ -167,14 +216,17 @@ def drop(mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None, ai
     else:
         def rhs(t, state):
             reynolds = max(abs(state[1]) * d / nu, 1e-3)  # at rest the drag is zero anyway
-            return free_fall_rhs(t, state, m, rho, area, cd_of_reynolds(reynolds), g)
+            return free_fall_rhs(t, state, m, rho, area, _cd_value(cd_of_reynolds, reynolds), g)
         args = ()
-    solution = solve_ivp(rhs, (0.0, 1e4), [z0, 0.0], args=args, events=_ground,
+    vt = terminal_speed(m, rho, area, cd, g) if rho > 0 else math.inf
+    _check_stiffness(m, d, z0, 0.0, vt, g)
+    solution = solve_ivp(rhs, (0.0, _horizon(z0, 0.0, vt, g)), [z0, 0.0], args=args, events=_ground,
                          dense_output=True, rtol=RTOL, atol=ATOL)
+    _landed(solution, "drop")
     fall_time = float(solution.t_events[0][0])
     series = _sampled(solution, fall_time, ["z_m", "w_m_s"])
     return DropResult(fall_time_s=fall_time,
-                      terminal_speed_m_s=terminal_speed(m, rho, area, cd, g),
+                      terminal_speed_m_s=vt,
                       impact_speed_m_s=abs(float(solution.y_events[0][0][1])),
                       series=series)
 
@@ -183,23 +235,23 @@ def throw(drag=True, mass_kg=None, diameter_m=None, drag_coefficient=None, heigh
           speed_kmh=None, elevation_deg=None, air=None):
     """Return a ThrowResult for a ball thrown from height_m; defaults are Exercise 2's ball."""
     default_air, _, case = load_ball_cases()
-    air = air or default_air
+    drag = validate.boolean("drag", drag)
+    air = _air(air, default_air)
     m, d, cd = _ball(case, mass_kg, diameter_m, drag_coefficient)
-    z0 = validate.finite("height_m", case.height_m if height_m is None else height_m)
-    if z0 < 0:
-        raise ValueError(f"height_m must be >= 0, got {height_m!r}")
-    speed = validate.positive("speed_kmh", case.speed_kmh if speed_kmh is None else speed_kmh) / 3.6
-    elevation = validate.in_range("elevation_deg",
-                                  case.elevation_deg if elevation_deg is None else elevation_deg,
-                                  0.0, 90.0, "deg")
-    rho = validate.positive("air density", air.density_kg_m3)
+    z0 = _checked("height_m", height_m, case.height_m)
+    speed = _checked("speed_kmh", speed_kmh, case.speed_kmh) / 3.6
+    elevation = _checked("elevation_deg", elevation_deg, case.elevation_deg)
+    rho = air.density_kg_m3
     theta = math.radians(elevation)
     state0 = [0.0, z0, speed * math.cos(theta), speed * math.sin(theta)]
     args = (m, rho if drag else 0.0, math.pi * d**2 / 4, cd, air.g_m_s2)
     if z0 == 0.0:
         state0[1] = 1e-12  # start just above the ground so the landing event is not the launch
-    solution = solve_ivp(ball_path_rhs, (0.0, 1e4), state0, args=args, events=_ground,
-                         dense_output=True, rtol=RTOL, atol=ATOL)
+    vt = terminal_speed(m, rho, args[2], cd, air.g_m_s2) if drag and rho > 0 else math.inf
+    _check_stiffness(m, d, z0, speed, vt, air.g_m_s2)
+    solution = solve_ivp(ball_path_rhs, (0.0, _horizon(z0, speed, vt, air.g_m_s2)), state0, args=args,
+                         events=_ground, dense_output=True, rtol=RTOL, atol=ATOL)
+    _landed(solution, "throw")
     flight_time = float(solution.t_events[0][0])
     landing = solution.y_events[0][0]
     series = _sampled(solution, flight_time, ["x_m", "z_m", "u_m_s", "w_m_s"])
@@ -209,6 +261,23 @@ def throw(drag=True, mass_kg=None, diameter_m=None, drag_coefficient=None, heigh
                        apex_m=float(solution.sol(apex_t)[1]),
                        impact_speed_m_s=math.hypot(landing[2], landing[3]),
                        series=series)
+
+
+def _cd_value(cd_of_reynolds, reynolds):
+    """Return cd_of_reynolds(reynolds) as a float, or raise InputError unless it is finite and > 0."""
+    value = cd_of_reynolds(reynolds)
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        pass
+    return validate.in_range(f"cd_of_reynolds({reynolds:.3g})", value, 1e-6, 1e6)
+
+
+def _landed(solution, what):
+    """Raise InputError unless the integration of a ball's flight reached the ground."""
+    if solution.status == -1 or not len(solution.t_events[0]):
+        raise validate.InputError(f"the {what} did not reach the ground within {solution.t[-1]:.3g} s: "
+                                  f"{solution.message}")
 
 
 def _apex_time(solution, flight_time):

@@ -6,7 +6,8 @@ import sys
 
 import pandas as pd
 
-from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, rudder_range_text
+from . import validate
+from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, MAX_SPEED_KN, MIN_SPEED_KN, rudder_range_text
 
 
 class _Parser(argparse.ArgumentParser):
@@ -25,6 +26,25 @@ def _finite_float(text):
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"not a finite number: {text!r}")
     return value
+
+
+def _number(low, high, unit=""):
+    """Return an argparse type: text -> float within [low, high] (the library's own range)."""
+    def parse(text):
+        value = _finite_float(text)
+        try:
+            return validate.in_range("value", value, low, high, unit)
+        except validate.InputError as error:
+            raise argparse.ArgumentTypeError(str(error).removeprefix("value ")) from None
+    parse.__name__ = "number"
+    return parse
+
+
+def _ship_file(text):
+    """Return text as the path of a ship file for argparse, or raise ArgumentTypeError if empty."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"must name a ship file (a TOML file like data/vlcc.toml), got {text!r}")
+    return text
 
 
 def _print(values, as_json, title):
@@ -49,7 +69,7 @@ def _rate(args):
 def _ship(args):
     """Return the ship of --ship FILE, or the default."""
     from .ship import load_ship
-    return load_ship(args.ship) if args.ship else None
+    return load_ship(args.ship) if args.ship is not None else None
 
 
 def cmd_drop(args):
@@ -70,7 +90,7 @@ def cmd_run(args):
     from .maneuvers import straight_run
     result = straight_run(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
                           duration_s=args.duration_s)
-    _print(result.metrics, args.json, f"Final state after {args.duration_s:g} s (Exercise 4)")
+    _print(result.metrics, args.json, f"Final state after {result.settings['duration_s']:g} s (Exercise 4)")
 
 
 def cmd_circle(args):
@@ -129,32 +149,41 @@ def build_parser():
     p.add_argument("--drag", dest="drag", action="store_true", default=True, help="with air drag (default)")
     p.add_argument("--no-drag", dest="drag", action="store_false", help="without air drag")
 
+    duration = _number(*validate.DURATION_RANGE_S, "s")
+
+    def ship_file_option(p):
+        p.add_argument("--ship", metavar="FILE", type=_ship_file, help="ship data file (default: data/vlcc.toml)")
+
     def ship_options(p, rudder_default):
-        p.add_argument("--speed-kn", type=_finite_float, default=15.0, help="command speed in knots")
-        p.add_argument("--rudder-deg", type=_finite_float, default=rudder_default,
+        p.add_argument("--speed-kn", type=_number(MIN_SPEED_KN, MAX_SPEED_KN, "kn"), default=15.0,
+                       help=f"command speed in knots, {MIN_SPEED_KN:g} to {MAX_SPEED_KN:g}")
+        p.add_argument("--rudder-deg", type=_number(-MAX_RUDDER_DEG, MAX_RUDDER_DEG, "deg"), default=rudder_default,
                        help=f"rudder angle in deg, {rudder_range_text()} (positive to port)")
-        p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
+        ship_file_option(p)
 
     def rate_options(p):
         g = p.add_mutually_exclusive_group()
-        g.add_argument("--rate-deg-s", type=_finite_float, default=DEFAULT_RUDDER_RATE_DEG_S,
-                       help="rudder rate, deg/s")
+        g.add_argument("--rate-deg-s", type=_number(*validate.RATE_RANGE_DEG_S, "deg/s"),
+                       default=DEFAULT_RUDDER_RATE_DEG_S, help="rudder rate, deg/s")
         g.add_argument("--instant", action="store_true", help="instantaneous rudder")
 
     p = add("run", cmd_run, "Exercise 4: run the ABS model with a fixed rudder; print the final state")
     ship_options(p, 0.0)
-    p.add_argument("--duration-s", type=_finite_float, default=1000.0, help="duration in s")
+    p.add_argument("--duration-s", type=duration, default=1000.0, help="duration in s")
     p = add("circle", cmd_circle, "Exercise 6: turning circle test")
     ship_options(p, MAX_RUDDER_DEG)
-    p.add_argument("--execute-s", type=_finite_float, default=60.0, help="rudder execute time in s")
+    p.add_argument("--execute-s", type=_number(*validate.EXECUTE_RANGE_S, "s"), default=60.0,
+                   help="rudder execute time in s")
     rate_options(p)
-    p.add_argument("--duration-s", type=_finite_float, default=1200.0, help="duration in s")
+    p.add_argument("--duration-s", type=duration, default=None,
+                   help="duration in s (default: until the turn is steady, docs/model.md §9)")
     p = add("zigzag", cmd_zigzag, "Exercise 7: zig-zag test")
     ship_options(p, 10.0)
-    p.add_argument("--heading-deg", type=_finite_float, default=10.0, help="check heading in deg")
+    p.add_argument("--heading-deg", type=_number(*validate.HEADING_RANGE_DEG, "deg"), default=10.0,
+                   help="check heading in deg")
     rate_options(p)
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
-    p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
+    ship_file_option(p)
     p = sub.add_parser("student", help="write the student edition of the notebooks")
     p.add_argument("--out", default="build/student", help="output folder (default build/student)")
     p.set_defaults(func=cmd_student)

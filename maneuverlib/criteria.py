@@ -3,6 +3,7 @@ from dataclasses import dataclass
 
 import pandas as pd
 
+from . import validate
 from .maneuvers import circle_test, crash_stop_test, initial_turning_test, zigzag_test
 from .ship import ship_or_default
 from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, knots_to_m_s
@@ -26,6 +27,7 @@ class Criterion:
 
 def first_overshoot_limit_deg(l_over_v_s):
     """Return the IMO limit (deg) of the 10/10 first overshoot for a given L/V in seconds."""
+    l_over_v_s = validate.positive("l_over_v_s", l_over_v_s)
     if l_over_v_s < 10:
         return 10.0
     if l_over_v_s >= 30:
@@ -35,6 +37,7 @@ def first_overshoot_limit_deg(l_over_v_s):
 
 def second_overshoot_limit_deg(l_over_v_s):
     """Return the IMO limit (deg) of the 10/10 second overshoot for a given L/V in seconds."""
+    l_over_v_s = validate.positive("l_over_v_s", l_over_v_s)
     if l_over_v_s < 10:
         return 25.0
     if l_over_v_s >= 30:
@@ -45,7 +48,11 @@ def second_overshoot_limit_deg(l_over_v_s):
 def judge(L_m, speed_m_s, circle=None, initial_turning=None, zigzag_10=None, zigzag_20=None,
           crash_stop=None):
     """Return the list of Criterion for whichever trial results are given (metrics dicts)."""
-    l_over_v = L_m / speed_m_s
+    l_over_v = validate.positive("L_m", L_m) / validate.positive("speed_m_s", speed_m_s)
+    for label, metrics in (("circle", circle), ("initial_turning", initial_turning), ("zigzag_10", zigzag_10),
+                           ("zigzag_20", zigzag_20), ("crash_stop", crash_stop)):
+        if metrics is not None and not isinstance(metrics, dict):
+            raise validate.InputError(f"{label} must be a trial's metrics dict or None, got {validate._shown(metrics)}")
     found = []
     if circle is not None:
         found.append(Criterion("turning: advance", circle["advance_m"] / L_m, 4.5, "L",
@@ -103,7 +110,7 @@ def imo_criteria(ship=None, speed_kn=None, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S)
     (u -> 0): its track reach up to that instant is judged.
     """
     ship = ship_or_default(ship)
-    speed_kn = ship.approach_speed_kn if speed_kn is None else speed_kn
+    speed_kn = ship.approach_speed_kn if speed_kn is None else validate.speed_kn("speed_kn", speed_kn)
     port = circle_test(ship, speed_kn=speed_kn, rudder_deg=MAX_RUDDER_DEG, rate_deg_s=rate_deg_s)
     starboard = circle_test(ship, speed_kn=speed_kn, rudder_deg=-MAX_RUDDER_DEG, rate_deg_s=rate_deg_s)
     worse = max(port, starboard, key=lambda r: r.metrics["tactical_diameter_m"])

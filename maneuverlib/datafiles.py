@@ -104,6 +104,8 @@ def convert(value, from_unit, to_unit, key, path):
         return value
     quantity, factor = UNITS[from_unit]
     wanted, to_factor = UNITS[to_unit]
+    if quantity != wanted and wanted == "dimensionless":
+        raise validate.InputError(f"{path}: '{key}' is dimensionless: its unit must be '1', got {from_unit!r}")
     if quantity != wanted:
         known = ", ".join(repr(u) for u, (q, _) in UNITS.items() if q == wanted)
         raise validate.InputError(f"{path}: '{key}' has unit {from_unit!r} ({quantity}); it needs a "

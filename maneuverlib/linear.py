@@ -9,7 +9,9 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
-from .units import knots_to_m_s
+from . import validate
+from .ship import Derivatives, ship_or_default
+from .units import MAX_RUDDER_DEG, knots_to_m_s
 
 
 @dataclass(frozen=True)
@@ -34,6 +36,7 @@ class LinearModel:
 
 def linear_model(ship):
     """Return the LinearModel of ship about its straight course (eta = 1)."""
+    ship = ship_or_default(ship)
     d, m = ship.derivatives, ship.m_prime
     M = np.array([[m - d.Yvp, -d.Yrp], [-d.Nvp, ship.Iz_prime - d.Nrp]])
     D = np.array([[d.Yv, d.Yr - m], [d.Nv, d.Nr]])
@@ -42,12 +45,17 @@ def linear_model(ship):
 
 def stability_index_prime(derivatives, m_prime):
     """Return C = Yv Nr - Nv (Yr - m') from the derivatives and the prime mass."""
+    if not isinstance(derivatives, Derivatives):
+        raise validate.InputError(f"derivatives must be a Derivatives (ship.derivatives), got "
+                                  f"{validate._shown(derivatives)}")
+    m_prime = validate.positive("m_prime", m_prime)
     d = derivatives
     return d.Yv * d.Nr - d.Nv * (d.Yr - m_prime)
 
 
 def stability_index(ship):
     """Return the ship's C = Yv Nr - Nv (Yr - m'): C > 0 course-stable, C < 0 course-unstable."""
+    ship = ship_or_default(ship)
     return stability_index_prime(ship.derivatives, ship.m_prime)
 
 
@@ -61,14 +69,16 @@ class Eigenvalues:
 
 def _speed_m_s(ship, speed_kn):
     """Return speed_kn in m/s, or the ship's approach speed when speed_kn is None."""
-    return knots_to_m_s(ship.approach_speed_kn if speed_kn is None else speed_kn)
+    return knots_to_m_s(ship.approach_speed_kn if speed_kn is None else validate.speed_kn("speed_kn", speed_kn))
 
 
 def eigenvalues(ship, speed_kn=None):
     """Return the Eigenvalues of the linear sway-yaw system at speed_kn (default: approach speed)."""
+    ship = ship_or_default(ship)
+    speed = _speed_m_s(ship, speed_kn)
     prime = np.linalg.eigvals(linear_model(ship).A)
     prime = prime[np.argsort(prime.real)]
-    return Eigenvalues(prime=prime, per_second=prime * _speed_m_s(ship, speed_kn) / ship.L_m)
+    return Eigenvalues(prime=prime, per_second=prime * speed / ship.L_m)
 
 
 @dataclass(frozen=True)
@@ -87,7 +97,8 @@ class Nomoto:
 
     def in_seconds(self, speed_m_s, L_m):
         """Return the NomotoSeconds at a speed (m/s) and ship length (m)."""
-        time = L_m / speed_m_s  # one ship length's travel time converts t' to seconds
+        # One ship length's travel time converts t' to seconds.
+        time = validate.positive("L_m", L_m) / validate.positive("speed_m_s", speed_m_s)
         return NomotoSeconds(K_per_s=self.K_prime / time, T_s=self.T_prime * time,
                              T1_s=self.T1_prime * time, T2_s=self.T2_prime * time,
                              T3_s=self.T3_prime * time)
@@ -109,6 +120,9 @@ def nomoto(ship):
     lin = linear_model(ship)
     M, D, b = lin.M, lin.D, lin.b
     det_d = np.linalg.det(D)  # equals the stability index C (tests/test_linear.py checks it)
+    if abs(det_d) < 1e-12 * np.abs(D).max() ** 2:
+        raise validate.InputError(f"the stability index C = {det_d:.3g} is zero: Nomoto's gain and time "
+                                  f"constants are infinite for this ship (docs/model.md §8)")
     gain = (D[1, 0] * b[0] - D[0, 0] * b[1]) / det_d
     t_sum = -(M[0, 0] * D[1, 1] + M[1, 1] * D[0, 0] - M[0, 1] * D[1, 0] - M[1, 0] * D[0, 1]) / det_d
     t_product = np.linalg.det(M) / det_d
@@ -121,10 +135,13 @@ def nomoto(ship):
 def linear_response(ship, rudder_deg, duration_s=1000.0, speed_kn=None, sample_s=1.0):
     """Return a DataFrame (index t_s) of v (m/s), r (deg/s) and heading (deg) of the linear model
     for a rudder step of rudder_deg at t = 0 (speed fixed at speed_kn)."""
+    ship = ship_or_default(ship)
     speed = _speed_m_s(ship, speed_kn)
+    delta = np.radians(validate.in_range("rudder_deg", rudder_deg, -MAX_RUDDER_DEG, MAX_RUDDER_DEG, "deg"))
+    duration_s = validate.in_range("duration_s", duration_s, *validate.DURATION_RANGE_S, "s")
+    sample_s = validate.sample_s("sample_s", sample_s, duration_s)
     lin = linear_model(ship)
     A, B, L = lin.A, lin.B, ship.L_m
-    delta = np.radians(rudder_deg)
     scale = speed / L  # d/dt = (u/L) d/dt'
 
     def rhs(t, y):

@@ -195,17 +195,19 @@ def _dimensionless(entry, key, path):
                                   f"'1', got {entry['unit']!r}")
 
 
-def _plausible(label, value, low, high, unit):
+def _plausible(label, value, low, high, unit, what=""):
     """Return value, or raise InputError naming label unless low <= value <= high."""
+    unit = "" if unit == "1" else f" {unit}"
     if not low <= value <= high:
-        raise validate.InputError(f"{label} = {value:g} {unit} is outside the plausible range "
-                                  f"{low:g} to {high:g} {unit}")
+        raise validate.InputError(f"{label} = {value:g}{unit} is outside the plausible range "
+                                  f"{low:g} to {high:g}{unit}{what}")
     return value
 
 
 def _derivative(label, value):
     """Return a nondimensional derivative, or raise InputError if |value| > DERIVATIVE_LIMIT."""
-    return _plausible(label, value, -DERIVATIVE_LIMIT, DERIVATIVE_LIMIT, "(nondimensional)")
+    return _plausible(label, value, -DERIVATIVE_LIMIT, DERIVATIVE_LIMIT, "1",
+                      " of a nondimensional derivative (docs/model.md §7)")
 
 
 def check_physics(ship, where=""):

@@ -21,6 +21,8 @@ from .units import knots_to_m_s
 
 def reference_resistance(ship, u):
     """Return the resistance R = -a_2 (rho/2) L^2 u^2 in N (propeller at zero command)."""
+    ship = ship_or_default(ship)
+    u = validate.positive("u", u)
     return -ship.derivatives.a[1] * force_scale(ship, u)
 
 
@@ -47,6 +49,10 @@ class DriftPenalty:
 
 def path_drag(x_n, y_n, u, v):
     """Return the hull force against the velocity, -(X u + Y v) / sqrt(u^2 + v^2), in N."""
+    x_n, y_n = validate.finite("x_n", x_n), validate.finite("y_n", y_n)
+    u, v = validate.finite("u", u), validate.finite("v", v)
+    if u == 0 and v == 0:
+        raise validate.InputError("u and v must not both be 0: the path has no direction at rest")
     return -(x_n * u + y_n * v) / math.hypot(u, v)
 
 
@@ -65,6 +71,7 @@ def drift_penalty(beta_deg, ship=None, speed_kn=15.0):
 
 def penalty_table(betas_deg, ship=None, speed_kn=15.0):
     """Return a DataFrame over drift angles: (a) and (b) in percent of R and in kN, and Y_H in kN."""
+    betas_deg = validate.vector("betas_deg", betas_deg, None)
     rows = []
     for beta in betas_deg:
         p = drift_penalty(beta, ship, speed_kn)
@@ -90,4 +97,8 @@ def speed_at_drift(beta_deg, ship=None, speed_kn=15.0):
         x, y, _ = hull_forces(ship, u, v, 0.0, 0.0, u_c)
         return -path_drag(x, y, u, v)
 
-    return brentq(along_path_force, 0.2 * u_c, 1.2 * u_c, xtol=1e-10)
+    low, high = 0.05 * u_c, 1.5 * u_c
+    if along_path_force(low) * along_path_force(high) > 0:
+        raise validate.InputError(f"no speed between {low:.3g} and {high:.3g} m/s balances the drag at "
+                                  f"beta_deg = {beta_deg!r} and speed_kn = {speed_kn!r} for this ship")
+    return brentq(along_path_force, low, high, xtol=1e-10)

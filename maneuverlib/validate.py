@@ -93,16 +93,25 @@ def tolerances(rtol, atol):
     return (in_range("rtol", rtol, *RTOL_RANGE), in_range("atol", atol, *ATOL_RANGE))
 
 
-def vector(name, value, length, names=None):
-    """Return value as a tuple of length finite floats, or raise InputError naming the shape."""
+def vector(name, value, length, names=None, max_length=10_000):
+    """Return value as a tuple of finite floats, or raise InputError naming the shape.
+
+    ``length`` is the number of items required, or None for any number from 1 to max_length.
+    """
     labels = f" ({', '.join(names)})" if names else ""
-    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) and not hasattr(value, "__array__"):
-        raise InputError(f"{name} must be a sequence of {length} numbers{labels}, got {_shown(value)}")
-    items = list(value)
-    if len(items) != length:
-        raise InputError(f"{name} must hold {length} numbers{labels}, got {len(items)}: {_shown(value)}")
-    label = names or [str(i) for i in range(length)]
-    return tuple(finite(f"{name} {label[i]}", x) for i, x in enumerate(items))
+    count = f"{length} numbers" if length is not None else f"1 to {max_length} numbers"
+    items = None
+    if not isinstance(value, (str, bytes, dict)) and (isinstance(value, Sequence) or hasattr(value, "__array__")):
+        try:
+            items = list(value)
+        except TypeError:  # a 0-d array
+            items = None
+    if items is None:
+        raise InputError(f"{name} must be a sequence of {count}{labels}, got {_shown(value)}")
+    if (len(items) != length) if length is not None else not 1 <= len(items) <= max_length:
+        raise InputError(f"{name} must hold {count}{labels}, got {len(items)}: {_shown(value)}")
+    label = names or [f"[{i}]" for i in range(len(items))]
+    return tuple(finite(f"{name} {label[i]}" if names else f"{name}{label[i]}", x) for i, x in enumerate(items))
 
 
 def boolean(name, value):

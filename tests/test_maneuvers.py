@@ -85,7 +85,9 @@ def test_metrics_are_converged_in_solver_tolerance(trial):
     tight = trial(rtol=1e-8, atol=1e-10).metrics
     for key, value in default.items():
         values, tights = np.atleast_1d(value), np.atleast_1d(tight[key])
-        if values.dtype.kind == "f":
+        if key.endswith("_change_pct"):  # a residual of order 0.01 %: converged in absolute terms
+            np.testing.assert_allclose(values, tights, atol=1e-3, err_msg=key)
+        elif values.dtype.kind == "f":
             np.testing.assert_allclose(values, tights, rtol=1e-3, err_msg=key)
 
 

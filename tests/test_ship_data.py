@@ -48,13 +48,13 @@ def _variant(tmp_path, old, new):
 
 def test_missing_key_is_named_with_the_file(tmp_path):
     path = _variant(tmp_path, 'Nvr = { value = -0.00495, unit = "1", source = "guide" }\n', "")
-    with pytest.raises(KeyError, match=r"variant\.toml.*Nvr"):
+    with pytest.raises(ValueError, match=r"variant\.toml.*Nvr"):
         load_ship(path)
 
 
 def test_unknown_key_is_named_with_the_file(tmp_path):
     path = _variant(tmp_path, "Nsn =", 'Nxyz = { value = 1.0, unit = "1", source = "guide" }\nNsn =')
-    with pytest.raises(KeyError, match=r"variant\.toml.*Nxyz"):
+    with pytest.raises(ValueError, match=r"variant\.toml.*Nxyz"):
         load_ship(path)
 
 
@@ -86,7 +86,7 @@ def test_modified_scales_and_sets_by_name_without_touching_the_original():
 
 
 def test_modified_rejects_unknown_names():
-    with pytest.raises(KeyError, match="Yqq"):
+    with pytest.raises(ValueError, match="Yqq"):
         modified(load_ship(), scale={"Yqq": 2})
 
 
