@@ -265,12 +265,7 @@ def throw(drag=True, mass_kg=None, diameter_m=None, drag_coefficient=None, heigh
 
 def _cd_value(cd_of_reynolds, reynolds):
     """Return cd_of_reynolds(reynolds) as a float, or raise InputError unless it is finite and > 0."""
-    value = cd_of_reynolds(reynolds)
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        pass
-    return validate.in_range(f"cd_of_reynolds({reynolds:.3g})", value, 1e-6, 1e6)
+    return validate.in_range(f"cd_of_reynolds({reynolds:.3g})", cd_of_reynolds(reynolds), 1e-6, 1e6)
 
 
 def _landed(solution, what):
