@@ -57,6 +57,8 @@ def read_toml(path, what="data file"):
         problem = f"is not valid TOML ({str(error).splitlines()[0]})"
     except OSError as error:
         problem = f"cannot be read ({error.strerror or error})"
+    except ValueError as error:  # e.g. a path with a NUL character
+        problem = f"is not a usable path ({error})"
     raise validate.InputError(f"{what} {path}: {problem}")
 
 

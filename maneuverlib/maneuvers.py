@@ -91,7 +91,8 @@ def _turn_failure(ship, speed_kn, rudder_deg, wanted, turned_deg, target_deg, el
         return (f"with {rudder_deg:+g} deg rudder the ship turns to {_side(-wanted)}: the neutral rudder "
                 f"is {neutral:+.2f} deg, so a {side} turn needs rudder_deg {bound} ({what})")
     return (f"the heading changed only {turned_deg:.1f} deg of {target_deg:g} deg to {side} in "
-            f"{elapsed_s:.0f} s ({elapsed_s / l_over_v:.0f} L/V) with {rudder_deg:+g} deg rudder ({what})")
+            f"{elapsed_s:.0f} s ({elapsed_s / l_over_v:.0f} L/V) with {rudder_deg:+g} deg rudder ({what}); "
+            f"a larger |rudder_deg| turns faster")
 
 
 def _steadiness(trajectory, t_end, window_s):

@@ -22,7 +22,7 @@ from .units import knots_to_m_s
 def reference_resistance(ship, u):
     """Return the resistance R = -a_2 (rho/2) L^2 u^2 in N (propeller at zero command)."""
     ship = ship_or_default(ship)
-    u = validate.positive("u", u)
+    u = validate.in_range("u", u, 1e-3, 100.0, "m/s")
     return -ship.derivatives.a[1] * force_scale(ship, u)
 
 
@@ -49,8 +49,8 @@ class DriftPenalty:
 
 def path_drag(x_n, y_n, u, v):
     """Return the hull force against the velocity, -(X u + Y v) / sqrt(u^2 + v^2), in N."""
-    x_n, y_n = validate.finite("x_n", x_n), validate.finite("y_n", y_n)
-    u, v = validate.finite("u", u), validate.finite("v", v)
+    x_n, y_n = (validate.in_range(name, value, -1e12, 1e12, "N") for name, value in (("x_n", x_n), ("y_n", y_n)))
+    u, v = (validate.in_range(name, value, -100.0, 100.0, "m/s") for name, value in (("u", u), ("v", v)))
     if u == 0 and v == 0:
         raise validate.InputError("u and v must not both be 0: the path has no direction at rest")
     return -(x_n * u + y_n * v) / math.hypot(u, v)
@@ -71,7 +71,8 @@ def drift_penalty(beta_deg, ship=None, speed_kn=15.0):
 
 def penalty_table(betas_deg, ship=None, speed_kn=15.0):
     """Return a DataFrame over drift angles: (a) and (b) in percent of R and in kN, and Y_H in kN."""
-    betas_deg = validate.vector("betas_deg", betas_deg, None)
+    betas_deg = [validate.in_range(f"betas_deg[{i}]", beta, -60.0, 60.0, "deg")
+                 for i, beta in enumerate(validate.vector("betas_deg", betas_deg, None))]
     rows = []
     for beta in betas_deg:
         p = drift_penalty(beta, ship, speed_kn)

@@ -66,7 +66,8 @@ def test_bad_ship_file_is_one_line_naming_the_file(tmp_path, old, new, pattern):
 @pytest.mark.parametrize("make, pattern", [
     (lambda d: d / "missing.toml", r"^ship file .*missing\.toml: not found$"),
     (lambda d: d, r"^ship file .*: is a folder, not a file$"),
-    (lambda d: _write(d / "bin.toml", b"\xff\xfe\x00\x01"), r"^ship file .*bin\.toml: is not UTF-8 text \(byte 0 is 0xff\)"),
+    (lambda d: _write(d / "bin.toml", b"\xff\xfe\x00\x01"),
+     r"^ship file .*bin\.toml: is not UTF-8 text \(byte 0 is 0xff\)"),
     (lambda d: _write(d / "bad.toml", b"x = [\n"), r"^ship file .*bad\.toml: is not valid TOML \("),
 ])
 def test_unreadable_ship_file_is_one_line_naming_the_file(tmp_path, make, pattern):
@@ -90,8 +91,10 @@ def test_empty_ship_path_is_refused_not_replaced_by_the_default(capsys):
 
 def test_modified_applies_the_file_checks():
     ship = load_ship()
-    _one_line_error(lambda: modified(ship, values={"Xup": 0.0162}), r"^Xup = 0\.0162 makes the surge mass m' - Xup = 0 ")
-    _one_line_error(lambda: modified(ship, scale={"L_m": 1e198}), r"^L_m = 3\.4987e\+200 m is outside the plausible range")
+    _one_line_error(lambda: modified(ship, values={"Xup": 0.0162}),
+                    r"^Xup = 0\.0162 makes the surge mass m' - Xup = 0 ")
+    _one_line_error(lambda: modified(ship, scale={"L_m": 1e198}),
+                    r"^L_m = 3\.4987e\+200 m is outside the plausible range")
     _one_line_error(lambda: modified(ship, scale={"Yv": "2"}), r"^scale\['Yv'\] must be a finite number, got '2'$")
 
 
@@ -158,7 +161,8 @@ def test_tolerances_are_bounded(kwargs, pattern):
 
 def test_start_of_the_wrong_length_is_named():
     _one_line_error(lambda: straight_run(start=(5,)), r"^start must hold 3 numbers \(u, v, r\), got 1: \(5,\)$")
-    _one_line_error(lambda: straight_run(start=(-1, 0, 0)), r"^start u must be between 0\.771667 and 15\.4333 m/s, got -1\.0$")
+    _one_line_error(lambda: straight_run(start=(-1, 0, 0)),
+                    r"^start u must be between 0\.771667 and 15\.4333 m/s, got -1\.0$")
 
 
 def test_reversals_must_be_whole():
