@@ -102,7 +102,7 @@ def sphere_drag_coefficient_morrison(reynolds):
     """Return Cd of a smooth sphere from Morrison's (2013) correlation, valid for Re up to 1e6."""
     re = np.asarray(reynolds, dtype=float)
     if np.any(re <= 0) or np.any(re > 1e6) or not np.all(np.isfinite(re)):
-        raise ValueError(f"reynolds must be in (0, 1e6] for Morrison's correlation, got {reynolds!r}")
+        raise validate.InputError(f"reynolds must be in (0, 1e6] for Morrison's correlation, got {reynolds!r}")
     cd = (24 / re
           + 2.6 * (re / 5.0) / (1 + (re / 5.0) ** 1.52)
           + 0.411 * (re / 2.63e5) ** -7.94 / (1 + (re / 2.63e5) ** -8.0)

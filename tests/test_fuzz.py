@@ -30,6 +30,7 @@ def _settings(examples):
 
 
 CHEAP, MEDIUM, TRIAL, HEAVY = _settings(200), _settings(100), _settings(60), _settings(8)
+SLOW = _settings(20)  # crash stops with a strong astern command take short steps; feather-like balls too
 
 # Values of every type: none, bools, numbers as text, nan/inf, huge and tiny, containers, objects.
 JUNK = st.one_of(
@@ -312,7 +313,7 @@ def test_zigzag_in_range_completes_or_names_the_rudder(speed, rudder, heading, r
     outcome(lambda: maneuvers.zigzag_test(None, speed, rudder, heading, rate, reversals), TURN_FAILURES)
 
 
-@TRIAL
+@SLOW
 @given(speed=nums(0.5, 30), rudder=nums(-35, 35), heading=nums(1, 90), astern=nums(-30, -0.5),
        duration=nums(1, 3000), start=st.one_of(st.none(), st.tuples(nums(0.5, 1.5), nums(-0.3, 0.3), nums(-0.5, 0.5))))
 def test_other_trials_in_range_complete(speed, rudder, heading, astern, duration, start):
@@ -325,7 +326,7 @@ def test_other_trials_in_range_complete(speed, rudder, heading, astern, duration
     assert outcome(lambda: maneuvers.crash_stop_test(None, speed, astern), []) is not None
 
 
-@MEDIUM
+@SLOW
 @given(mass=nums(1e-4, 100), diameter=nums(1e-3, 1), cd=nums(0.01, 5), height=nums(0, 1000), speed=nums(0.1, 500),
        elevation=nums(0, 90), drag=st.booleans())
 def test_balls_in_range_land_or_name_the_mass(mass, diameter, cd, height, speed, elevation, drag):
