@@ -299,7 +299,7 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
         if not stopped:
             turned = math.degrees(side * (state[5] - psi_start))
             what = (f"the zig-zag {rudder_deg:g}/{heading_deg:g} did not reach its check heading "
-                    f"{-side * heading_deg:+g} deg (+ = port) after reversal {k}")
+                    f"{-side * heading_deg:+g} deg (+ = port) for reversal {k + 1}")
             raise validate.InputError(_turn_failure(ship, speed_kn, math.degrees(command), side, turned,
                                                     heading_deg, t - t_start, l_over_v, what))
         if k > 0:
