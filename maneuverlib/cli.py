@@ -6,7 +6,8 @@ import sys
 
 import pandas as pd
 
-from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, rudder_range_text
+from . import validate
+from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, MAX_SPEED_KN, MIN_SPEED_KN, rudder_range_text
 
 
 class _Parser(argparse.ArgumentParser):
@@ -25,6 +26,25 @@ def _finite_float(text):
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"not a finite number: {text!r}")
     return value
+
+
+def _number(low, high, unit=""):
+    """Return an argparse type: text -> float within [low, high] (the library's own range)."""
+    def parse(text):
+        value = _finite_float(text)
+        try:
+            return validate.in_range("value", value, low, high, unit)
+        except validate.InputError as error:
+            raise argparse.ArgumentTypeError(str(error).removeprefix("value ")) from None
+    parse.__name__ = "number"
+    return parse
+
+
+def _ship_file(text):
+    """Return text as the path of a ship file for argparse, or raise ArgumentTypeError if empty."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"must name a ship file (a TOML file like data/vlcc.toml), got {text!r}")
+    return text
 
 
 def _print(values, as_json, title):
@@ -49,7 +69,7 @@ def _rate(args):
 def _ship(args):
     """Return the ship of --ship FILE, or the default."""
     from .ship import load_ship
-    return load_ship(args.ship) if args.ship else None
+    return load_ship(args.ship) if args.ship is not None else None
 
 
 def cmd_drop(args):
@@ -70,7 +90,7 @@ def cmd_run(args):
     from .maneuvers import straight_run
     result = straight_run(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
                           duration_s=args.duration_s)
-    _print(result.metrics, args.json, f"Final state after {args.duration_s:g} s (Exercise 4)")
+    _print(result.metrics, args.json, f"Final state after {result.settings['duration_s']:g} s (Exercise 4)")
 
 
 def cmd_circle(args):
@@ -216,41 +236,53 @@ def build_parser():
     p.add_argument("--drag", dest="drag", action="store_true", default=True, help="with air drag (default)")
     p.add_argument("--no-drag", dest="drag", action="store_false", help="without air drag")
 
+    duration = _number(*validate.DURATION_RANGE_S, "s")
+
+    def ship_file_option(p):
+        p.add_argument("--ship", metavar="FILE", type=_ship_file, help="ship data file (default: data/vlcc.toml)")
+
+    def speed_option(p):
+        p.add_argument("--speed-kn", type=_number(MIN_SPEED_KN, MAX_SPEED_KN, "kn"), default=15.0,
+                       help=f"command speed in knots, {MIN_SPEED_KN:g} to {MAX_SPEED_KN:g}")
+
     def ship_options(p, rudder_default):
-        p.add_argument("--speed-kn", type=_finite_float, default=15.0, help="command speed in knots")
-        p.add_argument("--rudder-deg", type=_finite_float, default=rudder_default,
+        speed_option(p)
+        p.add_argument("--rudder-deg", type=_number(-MAX_RUDDER_DEG, MAX_RUDDER_DEG, "deg"), default=rudder_default,
                        help=f"rudder angle in deg, {rudder_range_text()} (positive to port)")
-        p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
+        ship_file_option(p)
 
     def rate_options(p):
         g = p.add_mutually_exclusive_group()
-        g.add_argument("--rate-deg-s", type=_finite_float, default=DEFAULT_RUDDER_RATE_DEG_S,
-                       help="rudder rate, deg/s")
+        g.add_argument("--rate-deg-s", type=_number(*validate.RATE_RANGE_DEG_S, "deg/s"),
+                       default=DEFAULT_RUDDER_RATE_DEG_S, help="rudder rate, deg/s")
         g.add_argument("--instant", action="store_true", help="instantaneous rudder")
 
     p = add("run", cmd_run, "Exercise 4: run the ABS model with a fixed rudder; print the final state")
     ship_options(p, 0.0)
-    p.add_argument("--duration-s", type=_finite_float, default=1000.0, help="duration in s")
+    p.add_argument("--duration-s", type=duration, default=1000.0, help="duration in s")
     p = add("circle", cmd_circle, "Exercise 6: turning circle test")
     ship_options(p, MAX_RUDDER_DEG)
-    p.add_argument("--execute-s", type=_finite_float, default=60.0, help="rudder execute time in s")
+    p.add_argument("--execute-s", type=_number(*validate.EXECUTE_RANGE_S, "s"), default=60.0,
+                   help="rudder execute time in s")
     rate_options(p)
-    p.add_argument("--duration-s", type=_finite_float, default=1200.0, help="duration in s")
+    p.add_argument("--duration-s", type=duration, default=None,
+                   help="duration in s (default: until the turn is steady, docs/model.md §9)")
     p = add("zigzag", cmd_zigzag, "Exercise 7: zig-zag test")
     ship_options(p, 10.0)
-    p.add_argument("--heading-deg", type=_finite_float, default=10.0, help="check heading in deg")
+    p.add_argument("--heading-deg", type=_number(*validate.HEADING_RANGE_DEG, "deg"), default=10.0,
+                   help="check heading in deg")
     rate_options(p)
     p = add("spiral", cmd_spiral, "Course stability: direct (Dieudonne) spiral, loop width and height")
-    p.add_argument("--speed-kn", type=_finite_float, default=15.0, help="command speed in knots")
-    p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
+    speed_option(p)
+    ship_file_option(p)
     p.add_argument("--rudder-steps-deg", type=_float_list, default=None, metavar="LIST",
                    help="rudder angles in deg from one extreme to the other, comma-separated "
                         "(positive to port; default 10 ... -10)")
     rate_options(p)
     p = add("reverse-spiral", cmd_reverse_spiral,
             "Course stability: reverse (Bech) spiral, the mean rudder that holds each yaw rate")
-    p.add_argument("--speed-kn", type=_finite_float, default=15.0, help="command speed in knots")
-    p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
+    speed_option(p)
+    ship_file_option(p)
     p.add_argument("--yaw-rates-deg-s", type=_float_list, default=None, metavar="LIST",
                    help="yaw rates to hold in deg/s, comma-separated (negative to port; default -0.28 ... 0.28)")
     rate_options(p)
@@ -258,16 +290,17 @@ def build_parser():
     ship_options(p, 20.0)
     rate_options(p)
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
-    p.add_argument("--ship", metavar="FILE", help="ship data file (default: data/vlcc.toml)")
+    ship_file_option(p)
     p = add("evaluate", cmd_evaluate, "Assignment M1: evaluate a measured (or synthetic) trial record")
     p.add_argument("record", metavar="RECORD.csv", help="the trial record (see docs/model.md §12)")
     p.add_argument("--trial", choices=("circle", "zigzag"), required=True, help="the maneuver in the record")
-    p.add_argument("--angle-deg", type=_finite_float, default=None,
+    p.add_argument("--angle-deg", type=_number(-MAX_RUDDER_DEG, MAX_RUDDER_DEG, "deg"), default=None,
                    help="commanded rudder angle in deg (zig-zag: rudder = check heading, e.g. 10 for 10/10); "
                         "default: read from the record")
-    p.add_argument("--length-m", type=_finite_float, default=None,
+    p.add_argument("--length-m", type=_number(0.1, 1000.0, "m"), default=None,
                    help="ship (or model) length in m: lengths also in L, and the IMO verdict if speed_kn is recorded")
-    p.add_argument("--execute-s", type=_finite_float, default=None, help="execute time in s (default: detected)")
+    p.add_argument("--execute-s", type=_number(0.0, 1e7, "s"), default=None,
+                   help="execute time in s (default: detected)")
     p.add_argument("--plot", metavar="OUT.png", help="write the diagnostic figure")
     p = sub.add_parser("student", help="write the student edition of the notebooks (or an nbgrader source)")
     p.add_argument("--out", default="build/student", help="output folder (default build/student); never "

@@ -18,6 +18,7 @@ EXAMPLE_NAMES = {
     "RECORD.csv": "the placeholder of the `evaluate` command's record argument (cli.py, docs, m1)",
     "trial.csv": "an example record name in notebook m1's instructions",
     "big.csv": "the scratch record the records benchmark writes and deletes",
+    "missing.toml": "a ship file the bad-input tests name because it does not exist",
     "nbgrader_config.py": "the config file an instructor's nbgrader course folder holds (README, test_nbgrader)",
 }
 
@@ -25,7 +26,7 @@ EXAMPLE_NAMES = {
 DOCUMENT = re.compile(r"(?<![\w./*-])((?:\.\./)*(?:[\w.-]+/)*[\w-][\w.-]*\.(?:md|ipynb|toml|csv|py|txt))(?![\w/])")
 # "docs/model.md §5", and both ends of "§3-5" or "§2 and 7"
 SECTION_REF = re.compile(r"docs/model\.md\s*§\s*(\d+)(?:\s*(?:-|and|,)\s*(\d+))?")
-CREATED_BY_TEST = re.compile(r'tmp_path\s*/\s*"([^"]+)"')
+CREATED_BY_TEST = re.compile(r'\w\)?\s*/\s*"([^"]+)"')  # tmp_path / "x.toml", Path(folder) / "x.toml"
 # Spelled in two pieces so that this file does not itself name them.
 FORBIDDEN = ["MODEL" + ".md", "../" + "shared", "/work/" + "shared"]
 
