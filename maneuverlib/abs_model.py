@@ -5,6 +5,7 @@ rate (rad/s), north and east position (m), heading (rad, clockwise from north) a
 (rad, positive turns the ship to port). Inputs: the command speed ``u_c`` (m/s) and the rudder rate
 (rad/s) of the steering gear during the current phase of a maneuver.
 """
+import functools
 import math
 from dataclasses import dataclass
 
@@ -28,30 +29,46 @@ def coefficient_set(eta):
     return 3
 
 
-def thrust_minus_resistance_prime(d, eta):
-    """Return the nondimensional (a_i + b_i eta + c_i eta^2) with the set chosen by eta."""
-    i = coefficient_set(eta)
-    return d.a[i] + d.b[i] * eta + d.c[i] * eta * eta
-
-
 def hull_forces_prime(d, vp, rp, delta, eta):
     """Return (X', Y', N'), the nondimensional hull forces of docs/model.md §5.
 
     ``d`` is a :class:`~maneuverlib.ship.Derivatives`; ``vp = v/u``, ``rp = r L/u``, ``delta`` in
-    rad, ``eta = u_c/u``. Terms named with ``n`` carry ``e = eta - 1`` (``nn``: ``e^2``).
+    rad, ``eta = u_c/u``.
     """
-    e = eta - 1.0
-    avp, arp, adelta = abs(vp), abs(rp), abs(delta)
-    x = (thrust_minus_resistance_prime(d, eta)
-         + d.Xvr * vp * rp + d.Xvv * vp * vp + d.Xrr * rp * rp + d.Xdd * delta * delta
-         + d.Xvvn * vp * vp * e + d.Xddnn * delta * delta * e * e)
-    y = (d.Ys + d.Yv * vp + d.Yr * rp + d.Yvv * vp * avp + d.Yvr * vp * arp + d.Yd * delta
-         + d.Ydr * adelta * rp
-         + (d.Ysn + d.Yvn * vp + d.Yrn * rp + d.Yvvn * vp * avp + d.Ydn * delta) * e)
-    n = (d.Ns + d.Nv * vp + d.Nr * rp + d.Nvv * vp * avp + d.Nrr * rp * arp + d.Nvr * avp * rp
-         + d.Nd * delta + d.Ndr * adelta * rp
-         + (d.Nsn + d.Nvn * vp + d.Nrn * rp + d.Nvvn * vp * avp + d.Ndn * delta) * e)
-    return x, y, n
+    return prime_force_function(d)(vp, rp, delta, eta)
+
+
+@functools.lru_cache(maxsize=64)
+def prime_force_function(d):
+    """Return f(vp, rp, delta, eta) -> (X', Y', N') for the derivatives d (the formula of §5).
+
+    The derivatives are bound once as local constants of the returned function: the right-hand
+    side calls it about a thousand times per trial, and a lookup of 40 attributes per call was a
+    third of its time. Terms named with ``n`` carry ``e = eta - 1`` (``nn``: ``e^2``).
+    """
+    a, b, c = d.a, d.b, d.c
+    Xvr, Xvv, Xrr, Xdd, Xvvn, Xddnn = d.Xvr, d.Xvv, d.Xrr, d.Xdd, d.Xvvn, d.Xddnn
+    Ys, Yv, Yr, Yvv, Yvr, Yd, Ydr = d.Ys, d.Yv, d.Yr, d.Yvv, d.Yvr, d.Yd, d.Ydr
+    Ysn, Yvn, Yrn, Yvvn, Ydn = d.Ysn, d.Yvn, d.Yrn, d.Yvvn, d.Ydn
+    Ns, Nv, Nr, Nvv, Nrr, Nvr, Nd, Ndr = d.Ns, d.Nv, d.Nr, d.Nvv, d.Nrr, d.Nvr, d.Nd, d.Ndr
+    Nsn, Nvn, Nrn, Nvvn, Ndn = d.Nsn, d.Nvn, d.Nrn, d.Nvvn, d.Ndn
+
+    def forces(vp, rp, delta, eta):
+        e = eta - 1.0
+        i = coefficient_set(eta)
+        avp, arp, adelta = abs(vp), abs(rp), abs(delta)
+        x = (a[i] + b[i] * eta + c[i] * eta * eta
+             + Xvr * vp * rp + Xvv * vp * vp + Xrr * rp * rp + Xdd * delta * delta
+             + Xvvn * vp * vp * e + Xddnn * delta * delta * e * e)
+        y = (Ys + Yv * vp + Yr * rp + Yvv * vp * avp + Yvr * vp * arp + Yd * delta
+             + Ydr * adelta * rp
+             + (Ysn + Yvn * vp + Yrn * rp + Yvvn * vp * avp + Ydn * delta) * e)
+        n = (Ns + Nv * vp + Nr * rp + Nvv * vp * avp + Nrr * rp * arp + Nvr * avp * rp
+             + Nd * delta + Ndr * adelta * rp
+             + (Nsn + Nvn * vp + Nrn * rp + Nvvn * vp * avp + Ndn * delta) * e)
+        return x, y, n
+
+    return forces
 
 
 def force_scale(ship, u):
@@ -59,20 +76,15 @@ def force_scale(ship, u):
     return 0.5 * ship.rho_kg_m3 * ship.L_m * ship.L_m * u * u
 
 
-def _hull_forces_si(d, L, scale_per_u2, u, v, r, delta, u_c):
-    """Return the dimensional hull forces (N, N, N m) at a state with u > 0 (no validity check);
-    ``scale_per_u2`` is force_scale(ship, 1.0), so that the scaling is written only there."""
-    xp, yp, np_ = hull_forces_prime(d, v / u, r * L / u, delta, u_c / u)
-    q = scale_per_u2 * u * u
-    return xp * q, yp * q, np_ * q * L
-
-
 def hull_forces(ship, u, v, r, delta, u_c):
     """Return the dimensional hull forces (X_H in N, Y_H in N, N_H in N m) at one state."""
     if not u > 0:
         raise ModelValidityError(f"surge speed u = {u!r} m/s is outside the model's validity "
                                  f"(the ABS model needs u > 0)")
-    return _hull_forces_si(ship.derivatives, ship.L_m, force_scale(ship, 1.0), u, v, r, delta, u_c)
+    L = ship.L_m
+    xp, yp, np_ = hull_forces_prime(ship.derivatives, v / u, r * L / u, delta, u_c / u)
+    q = force_scale(ship, u)
+    return xp * q, yp * q, np_ * q * L
 
 
 def mass_matrix(ship):
@@ -89,12 +101,15 @@ def mass_matrix(ship):
 
 @dataclass(frozen=True)
 class Model:
-    """A ship prepared for simulation: the inverse mass matrix is computed once, here."""
+    """A ship prepared for simulation: everything that does not depend on the state is computed
+    once, here - the inverse mass matrix, the prime-force function and the force scale."""
 
     ship: object
     inverse_mass: tuple  # row-major 3x3, as plain floats for a fast right-hand side
     mass_kg: float
-    scale_per_u2: float  # force_scale(ship, 1.0)
+    scale_per_u2: float  # force_scale(ship, 1.0): times u^2, a prime force becomes a force in N
+    L_m: float
+    forces_prime: object  # prime_force_function(ship.derivatives)
 
     def rhs(self, t, state, u_c, delta_rate):
         """Return d(state)/dt for solve_ivp; delta_rate (rad/s) is the steering gear's current rate."""
@@ -103,10 +118,11 @@ class Model:
         if not u > 0:
             raise ModelValidityError(f"surge speed u = {u:.4g} m/s at t = {t:.1f} s is outside "
                                      f"the model's validity (the ABS model needs u > 0)")
-        ship, mass = self.ship, self.mass_kg
-        x_h, y_h, n_h = _hull_forces_si(ship.derivatives, ship.L_m, self.scale_per_u2, u, v, r, delta, u_c)
+        L, mass = self.L_m, self.mass_kg
+        xp, yp, np_ = self.forces_prime(v / u, r * L / u, delta, u_c / u)
+        q = self.scale_per_u2 * u * u
         # The rigid-body terms of docs/model.md §4: m v r in surge, -m u r in sway (x_G = 0).
-        fx, fy, fn = x_h + mass * v * r, y_h - mass * u * r, n_h
+        fx, fy, fn = xp * q + mass * v * r, yp * q - mass * u * r, np_ * q * L
         i = self.inverse_mass
         cos_psi, sin_psi = math.cos(psi), math.sin(psi)
         return np.array([
@@ -124,7 +140,8 @@ def prepare(ship):
     """Return a Model for ship, with its mass matrix inverted once."""
     inverse = np.linalg.inv(mass_matrix(ship))
     return Model(ship=ship, inverse_mass=tuple(float(x) for x in inverse.ravel()), mass_kg=ship.mass_kg,
-                 scale_per_u2=force_scale(ship, 1.0))
+                 scale_per_u2=force_scale(ship, 1.0), L_m=ship.L_m,
+                 forces_prime=prime_force_function(ship.derivatives))
 
 
 def accelerations(ship, u, v, r, delta, u_c):

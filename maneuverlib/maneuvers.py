@@ -4,6 +4,7 @@ Each trial returns a :class:`TrialResult`: the time series as a DataFrame (index
 and degrees) and ``metrics``, a dict of named numbers in metres, seconds and degrees.
 Rudder sign convention: positive ``rudder_deg`` turns the ship to port (docs/model.md §2).
 """
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -30,17 +31,39 @@ class Mark:
     heading_deg: float
 
 
+class _BuiltOnFirstRead:
+    """A dataclass field that also accepts a zero-argument function: the first read calls it and
+    keeps what it returns. ``TrialResult.series`` is one: a trial's metrics need no DataFrame, and
+    building the frame took about a quarter of a turning circle's time."""
+
+    def __set_name__(self, owner, name):
+        self._slot = f"_{name}_value"
+
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            raise AttributeError("no default")  # tells dataclasses that the field is required
+        value = obj.__dict__[self._slot]
+        if callable(value) and not isinstance(value, pd.DataFrame):
+            value = value()
+            obj.__dict__[self._slot] = value
+        return value
+
+    def __set__(self, obj, value):
+        obj.__dict__[self._slot] = value
+
+
 @dataclass(frozen=True)
 class TrialResult:
     """A simulated trial: its kind, settings, time series, metrics (numbers only) and marks.
 
-    ``turn_side`` is "port" or "starboard": the side of the turn (circle, initial turning) or of
-    the first rudder (zig-zag); empty where it does not apply.
+    ``series`` is a DataFrame; a trial passes a function that builds it, and the frame is built
+    the first time it is read (then kept). ``turn_side`` is "port" or "starboard": the side of the
+    turn (circle, initial turning) or of the first rudder (zig-zag); empty where it does not apply.
     """
 
     kind: str
     settings: dict
-    series: pd.DataFrame
+    series: pd.DataFrame = _BuiltOnFirstRead()
     metrics: dict
     marks: dict = field(default_factory=dict)  # name -> Mark
     L_m: float = float("nan")
@@ -102,7 +125,7 @@ def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, ra
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, duration_s=duration,
                     rate_deg_s=rate_deg_s)
-    return TrialResult("straight", settings, trajectory.frame(sample_s), final, L_m=ship.L_m)
+    return TrialResult("straight", settings, functools.partial(trajectory.frame, sample_s), final, L_m=ship.L_m)
 
 
 def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
@@ -130,7 +153,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
                                 rtol=rtol, atol=atol)
     x_e, y_e, psi_e = state[3], state[4], state[5]
     watch = [Crossing(f"turned_{angle}", _heading_change(psi_e, turn, angle), 0)
-             for angle in (10, 90, 180, 360)]
+             for angle in (90, 180)]
     t, state, _ = run_phase(model, trajectory, t, state,
                             Phase(duration, u_c, command, gear, watch=tuple(watch)), rtol=rtol, atol=atol)
     marks = {"execute": _mark(execute, trajectory.state_at(execute))}
@@ -155,7 +178,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     )
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, execute_s=execute,
                     rate_deg_s=rate_deg_s, duration_s=duration)
-    return TrialResult("circle", settings, trajectory.frame(sample_s),
+    return TrialResult("circle", settings, functools.partial(trajectory.frame, sample_s),
                        {k: float(v) for k, v in metrics.items()}, marks, L_m=ship.L_m,
                        turn_side=_side(turn))
 
@@ -226,7 +249,7 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=heading_deg,
                     rate_deg_s=rate_deg_s, reversals=reversals)
-    return TrialResult("zigzag", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m,
+    return TrialResult("zigzag", settings, functools.partial(trajectory.frame, sample_s), metrics, marks, L_m=ship.L_m,
                        turn_side="port")
 
 
@@ -245,7 +268,7 @@ def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=
         raise ValueError(f"the heading did not change by {change:g} deg within an hour")
     metrics = {"distance_m": trajectory.track_length_m(), "time_s": t}
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=change, rate_deg_s=rate_deg_s)
-    return TrialResult("initial_turning", settings, trajectory.frame(1.0), metrics,
+    return TrialResult("initial_turning", settings, functools.partial(trajectory.frame, 1.0), metrics,
                        {"turned": _mark(t, state)}, L_m=ship.L_m, turn_side=_side(turn))
 
 
@@ -298,5 +321,5 @@ def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL
     metrics = {"track_reach_m": trajectory.track_length_m(), "head_reach_m": float(state[3]),
                "lateral_deviation_m": float(state[4]), "time_to_stop_s": float(t)}
     settings = dict(speed_kn=speed_kn, astern_command_kn=astern)
-    return TrialResult("crash_stop", settings, trajectory.frame(1.0), metrics,
+    return TrialResult("crash_stop", settings, functools.partial(trajectory.frame, 1.0), metrics,
                        {"stopped": _mark(t, state)}, L_m=ship.L_m)
