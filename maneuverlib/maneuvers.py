@@ -190,8 +190,12 @@ def _heading_change(psi_ref, turn, angle_deg):
 
 
 def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
-                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, reversals=4, sample_s=1.0, rtol=RTOL, atol=ATOL):
-    """Return a TrialResult of a zig-zag rudder_deg/heading_deg; the first rudder is to port.
+                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, reversals=4, sample_s=1.0, rtol=RTOL, atol=ATOL,
+                first_rudder="port"):
+    """Return a TrialResult of a zig-zag rudder_deg/heading_deg; the first rudder to first_rudder.
+
+    ``rudder_deg`` is the size of the rudder angle (> 0); ``first_rudder`` is "port" (the default)
+    or "starboard", the side of the first rudder and so of the first turn.
 
     The rudder is executed at t = 0. Each reversal happens when the heading has changed by
     heading_deg to the side of the turn; the run ends at the heading's extreme after the last of
@@ -202,8 +206,10 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
     command = gear.command_rad(rudder_deg)
     if command <= 0:
-        raise ValueError(f"rudder_deg must be > 0 for a zig-zag (first rudder to port), "
+        raise ValueError(f"rudder_deg must be > 0 for a zig-zag (first_rudder gives the side), "
                          f"at most {gear.max_rudder_deg:g} deg, got {rudder_deg!r}")
+    if first_rudder not in ("port", "starboard"):
+        raise ValueError(f"first_rudder must be 'port' or 'starboard', got {first_rudder!r}")
     heading_deg = validate.in_range("heading_deg", heading_deg, 1.0, 90.0, "deg")
     check = math.radians(heading_deg)
     reversals = int(validate.in_range("reversals", reversals, 1, 20))
@@ -211,6 +217,8 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     state = _initial_state(u_c)
     t, psi0 = 0.0, 0.0
     side = -1.0  # positive rudder turns to port: the heading decreases first
+    if first_rudder == "starboard":
+        command, side = -command, 1.0
     reversal_times, extremes, marks = [], [], {"execute": _mark(0.0, state)}
     yaw_extreme = Crossing("yaw_extreme", lambda _t, y: y[2], 0)
     t_limit = 20000.0
@@ -248,9 +256,9 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
         "reversal_times_s": [float(x) for x in reversal_times],
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=heading_deg,
-                    rate_deg_s=rate_deg_s, reversals=reversals)
-    return TrialResult("zigzag", settings, functools.partial(trajectory.frame, sample_s), metrics, marks, L_m=ship.L_m,
-                       turn_side="port")
+                    rate_deg_s=rate_deg_s, reversals=reversals, first_rudder=first_rudder)
+    return TrialResult("zigzag", settings, functools.partial(trajectory.frame, sample_s), metrics, marks,
+                       L_m=ship.L_m, turn_side=first_rudder)
 
 
 def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
