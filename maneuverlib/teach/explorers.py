@@ -175,7 +175,8 @@ class Explorer:
             control.observe(self._on_change, names="value")
         buttons = widgets.HBox([self.reset_button, self.keep_button, self.clear_button, *self.extra_buttons()],
                                layout=widgets.Layout(flex_flow="row wrap", margin="4px 0 4px 0"))
-        column = widgets.VBox([widgets.HTML(f"<b>{html.escape(self.title)}</b>"), *self.control_rows(),
+        self.rows = self.control_rows()
+        column = widgets.VBox([widgets.HTML(f"<b>{html.escape(self.title)}</b>"), *self.rows,
                                buttons, self.metrics, self.status],
                               layout=widgets.Layout(width="400px", flex="0 0 auto"))
         box = widgets.HBox([widgets.HTML(_style_html(self.present)), column, self.image, self.placeholder],
@@ -676,10 +677,9 @@ class ZigzagExplorer(Explorer):
                 f"first rudder to {values['first_rudder']}")
 
     def autoscale(self, ax):
-        ax.autoscale_view()
-        low, high = ax.get_ylim()
-        reach = max(1.12 * abs(low), 1.12 * abs(high), *(abs(line.get_ydata()[0]) * 1.08
-                                                          for line in self.imo_lines if line.get_visible()))
+        ax.autoscale_view(scaley=False)
+        low, high = ax.dataLim.intervaly  # includes the visible IMO lines
+        reach = 1.15 * max(abs(low), abs(high))  # room for the overshoot labels
         ax.set_ylim(-reach, reach)
 
     def run(self, rudder_deg, heading_deg, speed_kn, rate_deg_s, instant, reversals, first_rudder):
