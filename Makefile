@@ -5,7 +5,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
-.PHONY: lab test venv lock bench student report clean
+.PHONY: lab test venv lock bench student report demo clean
 
 venv: $(STAMP)
 
@@ -25,6 +25,15 @@ test: venv
 
 bench: venv
 	$(PY) benchmarks/bench.py
+
+# The class dashboard: the four explorers served by Voila (optional extra `demo`) on 127.0.0.1.
+DEMO_STAMP := $(VENV)/.demo-stamp
+$(DEMO_STAMP): $(STAMP)
+	$(PY) -m pip install --quiet -c constraints.txt -e '.[demo]'
+	@touch $@
+
+demo: $(DEMO_STAMP)
+	$(PY) -m maneuverlib.teach.demo demo/dashboard.ipynb --port 8866
 
 student: venv
 	$(PY) -m maneuverlib student --out build/student

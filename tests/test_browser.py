@@ -1,8 +1,11 @@
-"""Instructor mode in a real browser: JupyterLab + Debian's Chromium driven by Playwright.
+"""Instructor mode in a real browser: JupyterLab and the Voila dashboard in Debian's Chromium (Playwright).
 
-Each test starts its own JupyterLab on 127.0.0.1 (free port, token) serving a temporary copy of the
-notebooks, runs all cells, moves a slider with the keyboard and checks that the metrics and the
-plot changed to what the library computes. Without Chromium the tests skip - except on CI
+One JupyterLab on 127.0.0.1 (free port, token) serves a temporary copy of the notebooks; each test
+opens a notebook, runs all cells, moves the explorer's main sliders with the keyboard, checks that
+the metrics show what the library computes and that the plot was redrawn, prints the latencies
+(key press to new plot; median and max over 20 moves - reported, not asserted) and saves a 1280x720
+screenshot to artifacts/. The Voila test serves demo/dashboard.ipynb as `make demo` does and checks
+that the page fetches nothing from outside 127.0.0.1. Without Chromium the tests skip - except on CI
 (CI=true), where `.ci/run` installs it and a skip would hide a failure.
 """
 import json
@@ -10,20 +13,25 @@ import os
 import shutil
 import signal
 import socket
+import statistics
 import subprocess
 import sys
 import time
 import urllib.request
 from pathlib import Path
+from urllib.parse import urlparse
 
 import pytest
 
-from maneuverlib import circle_test, zigzag_test
+from maneuverlib import circle_test, knots_to_m_s, modified, straight_run, variants, zigzag_test
+from maneuverlib.ship import default_ship
 
 ROOT = Path(__file__).resolve().parent.parent
 ARTIFACTS = ROOT / "artifacts"
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
 TOKEN = "maneuverlib-browser-test"
+VIEWPORT = {"width": 1280, "height": 720}
+MOVES = 20
 
 pytestmark = pytest.mark.browser
 
@@ -49,52 +57,132 @@ def _free_port():
         return sock.getsockname()[1]
 
 
-def _wait_for_status(port, process, timeout_s=60):
+def _wait_for_url(url, process, timeout_s=90):
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         if process.poll() is not None:
-            raise RuntimeError(f"JupyterLab exited early with code {process.returncode}")
+            raise RuntimeError(f"server exited early with code {process.returncode}")
         try:
-            with urllib.request.urlopen(f"http://127.0.0.1:{port}/api/status?token={TOKEN}", timeout=2):
+            with urllib.request.urlopen(url, timeout=2):
                 return
         except OSError:
             time.sleep(0.3)
-    raise TimeoutError("JupyterLab did not answer within 60 s")
+    raise TimeoutError(f"{url} did not answer within {timeout_s} s")
 
 
-@pytest.fixture
-def lab(tmp_path):
-    """Yield (port, scratch folder) of a JupyterLab serving a copy of the notebooks; stop it after."""
-    _require_browser()
-    served = tmp_path / "course"
-    shutil.copytree(ROOT / "notebooks", served / "notebooks")
-    home = tmp_path / "home"
+def _scratch_env(scratch):
+    home = scratch / "home"
     settings = home / ".jupyter" / "lab" / "user-settings" / "@jupyterlab" / "apputils-extension"
-    settings.mkdir(parents=True)
+    settings.mkdir(parents=True, exist_ok=True)
     (settings / "notification.jupyterlab-settings").write_text(
         json.dumps({"fetchNews": "false", "checkForUpdates": False}))
-    (tmp_path / "tmp").mkdir()
-    env = dict(os.environ, HOME=str(home), TMPDIR=str(tmp_path / "tmp"),
+    (scratch / "tmp").mkdir(exist_ok=True)
+    env = dict(os.environ, HOME=str(home), TMPDIR=str(scratch / "tmp"),
                JUPYTERLAB_SETTINGS_DIR=str(home / ".jupyter" / "lab" / "user-settings"))
     env.pop("MPLBACKEND", None)
-    port = _free_port()
-    log = open(tmp_path / "lab.log", "w")  # noqa: SIM115 - the server writes to it until it is killed
-    process = subprocess.Popen(
-        [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root", f"--port={port}",
-         "--ServerApp.ip=127.0.0.1", f"--IdentityProvider.token={TOKEN}",
-         f"--ServerApp.root_dir={served}", "--LabApp.news_url=None", "--ServerApp.open_browser=False"],
-        env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    return env
+
+
+def _start(command, env, log_path, url):
+    log = open(log_path, "w")  # noqa: SIM115 - the server writes to it until it is killed
+    process = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     try:
-        _wait_for_status(port, process)
-        yield port, tmp_path
-    finally:
-        os.killpg(process.pid, signal.SIGTERM)
+        _wait_for_url(url, process)
+    except Exception:
+        _stop(process, log)
+        raise
+    return process, log
+
+
+def _stop(process, log):
+    os.killpg(process.pid, signal.SIGTERM)
+    try:
+        process.wait(timeout=15)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait(timeout=5)
+    log.close()
+
+
+@pytest.fixture(scope="module")
+def scratch(tmp_path_factory):
+    _require_browser()
+    return tmp_path_factory.mktemp("browser")
+
+
+@pytest.fixture(scope="module")
+def browser(scratch):
+    """Yield a Playwright browser context (1280x720) shared by the tests of this module."""
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as p:
+        context = p.chromium.launch_persistent_context(
+            str(scratch / "profile"), executable_path=CHROMIUM, headless=True, viewport=VIEWPORT,
+            args=["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync"])
+        context.set_default_timeout(60_000)
         try:
-            process.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait(timeout=5)
-        log.close()
+            yield context
+        finally:
+            context.close()
+
+
+@pytest.fixture(scope="module")
+def lab(scratch):
+    """Yield the port of a JupyterLab serving a copy of the notebooks; stop it after the module."""
+    served = scratch / "course"
+    shutil.copytree(ROOT / "notebooks", served / "notebooks")
+    port = _free_port()
+    command = [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root", f"--port={port}",
+               "--ServerApp.ip=127.0.0.1", f"--IdentityProvider.token={TOKEN}",
+               f"--ServerApp.root_dir={served}", "--LabApp.news_url=None", "--ServerApp.open_browser=False"]
+    process, log = _start(command, _scratch_env(scratch), scratch / "lab.log",
+                          f"http://127.0.0.1:{port}/api/status?token={TOKEN}")
+    try:
+        yield port
+    finally:
+        _stop(process, log)
+
+
+def _image(explorer):
+    return explorer.locator("img.explorer-plot")
+
+
+def _press(page, explorer, index, key, timeout_s=30):
+    """Press a key on the index-th slider of an explorer; return (seconds to the new plot, metrics text)."""
+    image, metrics = _image(explorer), explorer.locator(".explorer-metrics")
+    old_src = image.get_attribute("src")
+    handle = explorer.locator(".widget-slider").nth(index).locator(".noUi-handle")
+    handle.focus()
+    started = time.perf_counter()
+    page.keyboard.press(key)
+    page.wait_for_function("([img, old]) => img.src !== old", arg=[image.element_handle(), old_src],
+                           polling="raf", timeout=timeout_s * 1000)
+    latency = time.perf_counter() - started
+    return latency, metrics.inner_text()
+
+
+def _latencies(page, explorer, index, keys):
+    """Move a slider MOVES times (alternating keys); return the latencies in ms."""
+    times = []
+    for k in range(MOVES):
+        latency, _ = _press(page, explorer, index, keys[k % 2])
+        times.append(1e3 * latency)
+    return times
+
+
+def _report(name, times, explorer):
+    status = explorer.locator(".explorer-status").inner_text()
+    line = (f"{name}: browser latency over {len(times)} moves median {statistics.median(times):.0f} ms, "
+            f"max {max(times):.0f} ms; kernel, last: {status}")
+    print("\n" + line)
+    ARTIFACTS.mkdir(exist_ok=True)
+    with open(ARTIFACTS / "browser_latencies.txt", "a") as out:
+        out.write(line + "\n")
+
+
+def _assert_shows(text, expected):
+    for value in expected:
+        assert value in text, f"{value!r} not in the explorer's metrics:\n{text}"
 
 
 def _open_and_run_all(page, port, notebook):
@@ -102,77 +190,107 @@ def _open_and_run_all(page, port, notebook):
     page.locator(".jp-StatusBar-Widget", has_text="Idle").first.wait_for(timeout=60_000)
     page.get_by_role("menuitem", name="Run", exact=True).click()
     page.locator('li[data-command="runmenu:run-all"]').click()
-    page.locator(".maneuver-explorer .explorer-metrics table").first.wait_for(timeout=90_000)
-    page.locator(".jp-StatusBar-Widget", has_text="Idle").first.wait_for(timeout=90_000)
+    explorer = page.locator(".maneuver-explorer").first
+    # Lab renders cells out of view lazily: wait for the explorer to exist, then bring it into view.
+    explorer.locator(".explorer-metrics table").wait_for(state="attached", timeout=120_000)
+    page.locator(".jp-StatusBar-Widget", has_text="Idle").first.wait_for(timeout=120_000)
+    if page.locator("#jp-left-stack").is_visible():   # an instructor closes the file browser
+        page.keyboard.press("Control+b")
+    explorer.evaluate("el => el.scrollIntoView({block: 'start'})")
+    _image(explorer).wait_for(timeout=30_000)
+    return explorer
 
 
-def _press_on_slider(page, index, key):
-    """Focus the handle of the index-th slider of the explorer and press a key; return (before, after) readouts."""
-    slider = page.locator(".maneuver-explorer .widget-slider").nth(index)
-    before = slider.locator(".widget-readout").inner_text()
-    slider.locator(".noUi-handle").focus()
-    started = time.perf_counter()
-    page.keyboard.press(key)
-    return before, started
+def _fmt(x, decimals):
+    return f"{x:.{decimals}f}".replace("-", "−")
 
 
-def _wait_for_change(page, selector, old, timeout_s=30):
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        text = page.locator(selector).first.inner_text()
-        if text != old and "updated" not in text:
-            return text
-        page.wait_for_timeout(50)
-    raise AssertionError(f"{selector} did not change within {timeout_s} s")
+def _drive_notebook(browser, port, notebook, name, keys, first_expected, second_expected):
+    page = browser.new_page()
+    try:
+        explorer = _open_and_run_all(page, port, notebook)
+        times = _latencies(page, explorer, 0, keys)
+        _, text = _press(page, explorer, 0, keys[0])
+        _assert_shows(text, first_expected)
+        _, text = _press(page, explorer, 1, "ArrowRight")   # the speed slider: 15 -> 15.5 kn
+        _assert_shows(text, second_expected)
+        explorer.evaluate("el => el.scrollIntoView({block: 'start'})")
+        page.wait_for_timeout(300)
+        ARTIFACTS.mkdir(exist_ok=True)
+        page.screenshot(path=str(ARTIFACTS / f"{name}.png"))
+        _report(f"{notebook} ({name})", times, explorer)
+    finally:
+        page.close()
 
 
-def _drive(lab, notebook, slider_index, key, expected, screenshot):
-    from playwright.sync_api import sync_playwright
-    port, scratch = lab
-    with sync_playwright() as p:
-        context = p.chromium.launch_persistent_context(
-            str(scratch / "profile"), executable_path=CHROMIUM, headless=True,
-            viewport={"width": 1400, "height": 1000},
-            args=["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync"])
-        try:
-            page = context.pages[0] if context.pages else context.new_page()
-            page.set_default_timeout(60_000)
-            _open_and_run_all(page, port, notebook)
-            metrics = ".maneuver-explorer .explorer-metrics"
-            image = ".maneuver-explorer .explorer-plot img"
-            page.locator(image).first.wait_for(timeout=30_000)
-            page.locator(".maneuver-explorer").first.scroll_into_view_if_needed()
-            old_text = page.locator(metrics).first.inner_text()
-            old_src = page.locator(image).first.get_attribute("src")
-            before, started = _press_on_slider(page, slider_index, key)
-            new_text = _wait_for_change(page, metrics, old_text)
-            latency_s = time.perf_counter() - started
-            page.wait_for_function(
-                "([sel, old]) => { const i = document.querySelector(sel); return i && i.src !== old; }",
-                arg=[image, old_src], timeout=30_000)
-            new_src = page.locator(image).first.get_attribute("src")
-            ARTIFACTS.mkdir(exist_ok=True)
-            page.screenshot(path=str(ARTIFACTS / screenshot), full_page=False)
-            status = page.locator(".maneuver-explorer .explorer-status").first.inner_text()
-        finally:
-            context.close()
-    for value in expected:
-        assert value in new_text, f"{value!r} not in the explorer's metrics:\n{new_text}"
-    assert new_src != old_src
-    print(f"\n{notebook}: slider {before} -> changed; browser latency {latency_s:.2f} s; kernel {status}")
-    return latency_s
+def test_run_explorer_in_lab(lab, browser):
+    # Rudder 0 -> 0.01 deg (ArrowRight), then speed 15 -> 15.5 kn.
+    r1 = straight_run(rudder_deg=0.01).metrics["r_deg_s"]
+    r2 = straight_run(rudder_deg=0.01, speed_kn=15.5).metrics["r_deg_s"]
+    _drive_notebook(browser, lab, "04_nonlinear_abs_model.ipynb", "run_explorer", ("ArrowRight", "ArrowLeft"),
+                    [_fmt(r1, 3)], [_fmt(r2, 3)])
 
 
-def test_circle_explorer_follows_the_rudder_slider(lab):
-    # The rudder slider starts at 35 deg (its maximum): ArrowLeft moves it to 34 deg.
-    m = circle_test(rudder_deg=34, duration_s=960.0, sample_s=2.0).metrics
-    expected = [f"{m['advance_m']:.1f} m", f"{m['tactical_diameter_m']:.1f} m"]
-    _drive(lab, "06_circle_test.ipynb", 0, "ArrowLeft", expected, "circle_explorer.png")
+def test_variant_explorer_in_lab(lab, browser):
+    # Nv x 1.05 (ArrowRight on the first slider), then Nr x 1.05.
+    ship = default_ship()
+    m1 = variants.trial_metrics(modified(ship, scale={"Nv": 1.05}))
+    m2 = variants.trial_metrics(modified(ship, scale={"Nv": 1.05, "Nr": 1.05}))
+    _drive_notebook(browser, lab, "05_sideslip_penalty.ipynb", "variant_explorer", ("ArrowRight", "ArrowLeft"),
+                    [_fmt(m1["tactical_diameter_L"], 2), _fmt(m1["overshoot_1_deg"], 1)],
+                    [_fmt(m2["tactical_diameter_L"], 2), _fmt(m2["overshoot_1_deg"], 1)])
 
 
-def test_zigzag_explorer_follows_the_rudder_slider(lab):
-    # The rudder slider starts at 10 deg: ArrowRight moves it to 11 deg (an 11/10 zig-zag).
-    m = zigzag_test(rudder_deg=11, heading_deg=10, reversals=3, sample_s=2.0).metrics
-    expected = [f"{x:.2f}" for x in m["overshoots_deg"]]
-    _drive(lab, "07_zigzag_test.ipynb", 0, "ArrowRight", expected, "zigzag_explorer.png")
+def _circle_duration(speed_kn):
+    return 60.0 + 20 * default_ship().L_m / knots_to_m_s(speed_kn)
+
+
+def test_circle_explorer_in_lab(lab, browser):
+    # The rudder slider starts at 35 deg (its maximum): ArrowLeft moves it to 34 deg; then 15.5 kn.
+    m1 = circle_test(rudder_deg=34, duration_s=_circle_duration(15.0)).metrics
+    m2 = circle_test(rudder_deg=34, speed_kn=15.5, duration_s=_circle_duration(15.5)).metrics
+    _drive_notebook(browser, lab, "06_circle_test.ipynb", "circle_explorer", ("ArrowLeft", "ArrowRight"),
+                    [f"{m1['advance_m']:.0f} m", f"{m1['tactical_diameter_m']:.0f} m"],
+                    [f"{m2['advance_m']:.0f} m", f"{m2['tactical_diameter_m']:.0f} m"])
+
+
+def test_zigzag_explorer_in_lab(lab, browser):
+    # The rudder slider starts at 10 deg: ArrowRight moves it to 11 deg (an 11/10 zig-zag); then 15.5 kn.
+    m1 = zigzag_test(rudder_deg=11, heading_deg=10, reversals=4).metrics
+    m2 = zigzag_test(rudder_deg=11, heading_deg=10, reversals=4, speed_kn=15.5).metrics
+    _drive_notebook(browser, lab, "07_zigzag_test.ipynb", "zigzag_explorer", ("ArrowRight", "ArrowLeft"),
+                    [f"{x:.1f}" for x in m1["overshoots_deg"]], [f"{x:.1f}" for x in m2["overshoots_deg"]])
+
+
+def test_dashboard_in_voila_is_offline_and_follows_the_sliders(scratch, browser):
+    pytest.importorskip("voila", reason="the demo extra is not installed (pip install -e '.[demo]')")
+    from maneuverlib.teach.demo import voila_command
+    port = _free_port()
+    command, env = voila_command(ROOT / "demo" / "dashboard.ipynb", port, scratch / "voila")
+    env.update({k: v for k, v in _scratch_env(scratch).items() if k in ("HOME", "TMPDIR")})
+    process, log = _start(command, env, scratch / "voila.log", f"http://127.0.0.1:{port}/api/status")
+    page = browser.new_page()
+    outside = []
+    page.on("request", lambda request: outside.append(request.url)
+            if urlparse(request.url).hostname not in ("127.0.0.1", "localhost") and
+            not request.url.startswith(("data:", "blob:")) else None)
+    try:
+        page.goto(f"http://127.0.0.1:{port}/", timeout=90_000)
+        page.locator(".maneuver-explorer img.explorer-plot").first.wait_for(timeout=90_000)
+        m = zigzag_test(rudder_deg=11, heading_deg=10, reversals=4).metrics
+        tabs = {"04 fixed rudder": None, "05 derivatives": None, "06 turning circle": None,
+                "07 zig-zag": [f"{x:.1f}" for x in m["overshoots_deg"]]}
+        ARTIFACTS.mkdir(exist_ok=True)
+        for k, (title, expected) in enumerate(tabs.items()):
+            page.get_by_role("tab", name=title).click()
+            explorer = page.locator(".maneuver-explorer").nth(k)
+            explorer.wait_for(state="visible")
+            latency, text = _press(page, explorer, 0, "ArrowRight" if k != 2 else "ArrowLeft")
+            if expected:
+                _assert_shows(text, expected)
+            print(f"\ndashboard {title}: browser latency {1e3 * latency:.0f} ms")
+            page.screenshot(path=str(ARTIFACTS / f"dashboard_{title.split()[0]}.png"))
+    finally:
+        page.close()
+        _stop(process, log)
+    assert not outside, f"the dashboard fetched from outside 127.0.0.1: {outside}"

@@ -138,6 +138,7 @@ class Explorer:
 
     title = ""
     size_px = (640, 480)
+    metrics_below_plot = False
 
     def __init__(self, ship=None, present=False):
         self.ship = ship_or_default(ship)
@@ -176,10 +177,18 @@ class Explorer:
         buttons = widgets.HBox([self.reset_button, self.keep_button, self.clear_button, *self.extra_buttons()],
                                layout=widgets.Layout(flex_flow="row wrap", margin="4px 0 4px 0"))
         self.rows = self.control_rows()
-        column = widgets.VBox([widgets.HTML(f"<b>{html.escape(self.title)}</b>"), *self.rows,
-                               buttons, self.metrics, self.status],
-                              layout=widgets.Layout(width="400px", flex="0 0 auto"))
-        box = widgets.HBox([widgets.HTML(_style_html(self.present)), column, self.image, self.placeholder],
+        title = widgets.HTML(f"<b>{html.escape(self.title)}</b>")
+        plot = [self.image, self.placeholder]
+        if self.metrics_below_plot:  # a tall column of controls: the numbers go under the plot
+            self.metrics.layout = widgets.Layout(width=f"{width}px")
+            column = widgets.VBox([title, *self.rows, buttons, self.status],
+                                  layout=widgets.Layout(width="400px", flex="0 0 auto"))
+            right = widgets.VBox([*plot, self.metrics], layout=widgets.Layout(flex="0 0 auto"))
+        else:
+            column = widgets.VBox([title, *self.rows, buttons, self.metrics, self.status],
+                                  layout=widgets.Layout(width="400px", flex="0 0 auto"))
+            right = widgets.VBox(plot, layout=widgets.Layout(flex="0 0 auto"))
+        box = widgets.HBox([widgets.HTML(_style_html(self.present)), column, right],
                            layout=widgets.Layout(align_items="flex-start"))
         box.add_class("maneuver-explorer")
         box.add_class(f"present-{self.present}")
@@ -286,10 +295,11 @@ class Explorer:
             self.metrics.value = _error_html(error)
         else:
             self.result, self._rows = result, rows
+            # The numbers first, then the plot: when the browser shows the new plot, they are there.
+            self.metrics.value = _table_html(rows, self.caption_for(values), self.kept_rows) + extra
             self.image.value = png
             self.image.layout.display = ""
             self.placeholder.layout.display = "none"
-            self.metrics.value = _table_html(rows, self.caption_for(values), self.kept_rows) + extra
         self.last_update_s = time.perf_counter() - start
         self.status.value = f"<small style='color:#777'>updated in {1e3 * self.last_update_s:.0f} ms</small>"
         return self.last_update_s
@@ -766,8 +776,9 @@ GROUP_NAMES = {"single_screw": "single screw", "propeller_loading": "propeller l
 class VariantExplorer(Explorer):
     """Notebook 05: switch groups of derivatives off or scale some; compare with the default ship."""
 
-    title = "Switch derivatives off: 35° circle and 10/10 zig-zag against the default"
-    size_px = (700, 470)
+    title = "Derivatives off or scaled: 35° circle and 10/10 zig-zag"
+    size_px = (700, 400)
+    metrics_below_plot = True
     caption = "trial metrics"
     scaled = ("Nv", "Nr", "Nd", "Yv", "Yr")
 
@@ -789,15 +800,16 @@ class VariantExplorer(Explorer):
         for key, control in self.controls.items():
             if key.startswith("off_"):
                 names = ", ".join(DERIVATIVE_GROUPS[key[4:]])
-                control.layout = widgets.Layout(width="190px", margin="1px 0 1px 10px")
-                rows.append(widgets.HBox([control, widgets.HTML(f"<small style='color:#555'>{names}</small>",
-                                                                layout=widgets.Layout(width="200px"))]))
+                control.layout = widgets.Layout(width="165px", margin="1px 0 1px 4px")
+                rows.append(widgets.HBox([control, widgets.HTML(f"<div style='color:#555;font-size:90%;"
+                                                                f"line-height:1.25'>{names}</div>",
+                                                                layout=widgets.Layout(width="230px"))]))
             else:
                 rows.append(control)
         return rows
 
     def build(self, figure):
-        figure.subplots_adjust(left=0.14, right=0.97, bottom=0.13, wspace=0.3)
+        figure.subplots_adjust(left=0.14, right=0.97, bottom=0.15, wspace=0.3)
         self.ax_track, self.ax_bars = figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.15, 1]})
         _track_axes(self.ax_track)
         s = self._default_circle.series
@@ -807,7 +819,7 @@ class VariantExplorer(Explorer):
         self.imo_box, = self.ax_track.plot(*_imo_turning_box(self._default_circle.marks["execute"], self.ship.L_m,
                                                              "port"), ls="--", color=IMO_COLOR, lw=1.5,
                                            label="IMO limits")
-        _legend_above(figure, 4, 0.9)
+        _legend_above(figure, 4, 0.88)
         names = [VARIANT_METRIC_NAMES[k].replace(" [deg]", "").replace(" / L", "") for k in self._default]
         y = np.arange(len(names))[::-1] * 1.6
         self.bars = self.ax_bars.barh(y, np.zeros(len(names)), height=0.6, color="C0")
