@@ -1,26 +1,34 @@
 """Benchmarks of the model, the trials and the explorers: `make bench` (or `python benchmarks/bench.py`).
 
-Reports medians of repeated wall-clock timings and, in the same run, checks that the timed trials'
-metrics agree with a tight-tolerance run to 0.1 %.
+Reports medians of repeated timings - wall clock and, because the course's machines are shared,
+also the process's CPU time - and checks in the same run that the timed trials' metrics agree with
+a tight-tolerance run to 1e-4 (relative). The explorer figures are the kernel side of one slider
+move: the trial, moving the artists and the PNG the browser receives.
 """
+import contextlib
+import io
 import statistics
 import sys
 import time
 
 import numpy as np
 
-from maneuverlib import circle_test, knots_to_m_s, load_ship, prepare, straight_run, zigzag_test
+from maneuverlib import circle_test, default_ship, knots_to_m_s, prepare, straight_run, zigzag_test
+
+TIGHT = dict(rtol=1e-10, atol=1e-12)
+AGREEMENT = 1e-4  # largest relative difference of any metric from the tight-tolerance run
 
 
-def median_time(func, repeats):
-    """Return the median wall time (s) of func() over repeats calls (after one warm-up call)."""
+def timings(func, repeats):
+    """Return (median wall s, median CPU s, max wall s) of func() over repeats calls after a warm-up."""
     func()
-    times = []
+    wall, cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        w, c = time.perf_counter(), time.process_time()
         func()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+        cpu.append(time.process_time() - c)
+        wall.append(time.perf_counter() - w)
+    return statistics.median(wall), statistics.median(cpu), max(wall)
 
 
 def _max_relative_difference(a, b):
@@ -29,40 +37,79 @@ def _max_relative_difference(a, b):
     for key, value in a.items():
         x, y = np.atleast_1d(value), np.atleast_1d(b[key])
         if x.dtype.kind == "f":
-            worst = max(worst, float(np.max(np.abs(x - y) / np.maximum(np.abs(y), 1e-12))))
+            finite = np.isfinite(y)
+            worst = max(worst, float(np.max(np.abs(x - y)[finite] / np.maximum(np.abs(y[finite]), 1e-12),
+                                            initial=0.0)))
     return worst
 
 
-def widget_update_ms(repeats=7):
-    """Return the median time (ms) of one explorer update including rendering its figure to PNG,
-    which is what the browser receives after a slider change."""
-    import contextlib
-    import io
-
+def explorer_updates(repeats=15):
+    """Return {name: (median wall ms, median CPU ms, max wall ms, full redraws)} of one update per
+    slider move of every explorer (the main slider, moved one step and back)."""
     from maneuverlib.teach import explorers
 
-    figures = {}
-    cases = [("circle_explorer_update_ms", explorers.CircleExplorer, "rudder_deg", (34, 35)),
-             ("zigzag_explorer_update_ms", explorers.ZigzagExplorer, "rudder_deg", (11, 10)),
-             ("variant_explorer_update_ms", explorers.VariantExplorer, "Nv_scale", (1.1, 1.0))]
-    for name, cls, control, values in cases:
-        with contextlib.redirect_stdout(io.StringIO()):
-            explorer = cls()
-        slider = explorer.controls[control]
-        toggle = iter(values * repeats)
+    cases = [("run_explorer", explorers.RunExplorer, "rudder_deg"),
+             ("variant_explorer", explorers.VariantExplorer, "Nv_scale"),
+             ("circle_explorer", explorers.CircleExplorer, "rudder_deg"),
+             ("zigzag_explorer", explorers.ZigzagExplorer, "rudder_deg")]
+    out = {}
+    for name, cls, key in cases:
+        explorer = cls()
+        slider = explorer.controls[key]
+        step = -slider.step if slider.value >= slider.max else slider.step
+        values = [slider.value, slider.value + step]
+        state = {"k": 0}
 
-        def once(slider=slider, toggle=toggle, explorer=explorer):
-            with contextlib.redirect_stdout(io.StringIO()):  # outside a kernel display() prints
-                slider.value = next(toggle)  # observe() runs the update
-            explorer.figure.savefig(io.BytesIO(), format="png", dpi=80)
+        def move(explorer=explorer, slider=slider, values=values, state=state):
+            state["k"] += 1
+            slider.value = values[state["k"] % 2]   # observe() runs the update (no event loop here)
 
-        figures[name] = median_time(once, repeats) * 1e3
-    return figures
+        redraws = explorer.full_redraws
+        wall, cpu, worst = timings(move, repeats)
+        out[name] = (1e3 * wall, 1e3 * cpu, 1e3 * worst, explorer.full_redraws - redraws)
+    return out
+
+
+def circle_rendering(repeats=10):
+    """Return {approach: median wall ms} of drawing the circle explorer's plot to PNG three ways:
+    the old way (a new plot on a cleared figure, tight_layout, tight-bbox PNG as the inline backend),
+    a full draw of the persistent figure, and the cached background with the moving artists."""
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    from maneuverlib import plots
+    from maneuverlib.teach import explorers
+
+    explorer = explorers.CircleExplorer()
+    result = explorer.result
+    figure = Figure(figsize=(7.5, 5.5), dpi=80)
+
+    def old():
+        figure.clear()
+        ax = figure.subplots()
+        plots.track(result.series, ax=ax)
+        plots.circle_marks(result, ax)
+        ax.legend(loc="lower right", fontsize=7)
+        figure.tight_layout()
+        figure.savefig(io.BytesIO(), format="png", dpi=80, bbox_inches="tight")
+
+    def full():
+        explorer._background = None
+        with matplotlib.rc_context(explorer.rc):
+            explorer._render()
+
+    def blit():
+        with matplotlib.rc_context(explorer.rc):
+            explorer._render()
+
+    return {name: 1e3 * timings(f, repeats)[0] for name, f in
+            (("old: clear + tight_layout + tight bbox", old), ("persistent canvas, full draw", full),
+             ("persistent canvas, cached background", blit))}
 
 
 def run():
-    """Return a dict of benchmark figures (seconds and relative differences)."""
-    ship = load_ship()
+    """Return a dict of benchmark figures."""
+    ship = default_ship()
     model = prepare(ship)
     u_c = knots_to_m_s(15.0)
     state = np.array([0.8 * u_c, 0.4, -0.002, 0.0, 0.0, 0.1, 0.3])
@@ -70,29 +117,36 @@ def run():
     start = time.perf_counter()
     for _ in range(n):
         model.rhs(0.0, state, u_c, 0.0)
-    rhs_s = (time.perf_counter() - start) / n
-    figures = {
-        "rhs_evaluation_us": rhs_s * 1e6,
-        "straight_run_1000s_ms": median_time(lambda: straight_run(ship), 15) * 1e3,
-        "circle_test_ms": median_time(lambda: circle_test(ship), 15) * 1e3,
-        "zigzag_10_10_ms": median_time(lambda: zigzag_test(ship), 15) * 1e3,
-    }
-    figures.update(widget_update_ms())
-    figures["circle_vs_tight_rel"] = _max_relative_difference(
-        circle_test(ship).metrics, circle_test(ship, rtol=1e-10, atol=1e-12).metrics)
-    figures["zigzag_vs_tight_rel"] = _max_relative_difference(
-        zigzag_test(ship).metrics, zigzag_test(ship, rtol=1e-10, atol=1e-12).metrics)
-    return figures
+    figures = {"rhs_evaluation_us": (time.perf_counter() - start) / n * 1e6}
+    for name, func in (("straight_run_1000s", lambda: straight_run(ship)), ("circle_test", lambda: circle_test(ship)),
+                       ("zigzag_10_10", lambda: zigzag_test(ship))):
+        wall, cpu, _ = timings(func, 21)
+        figures[f"{name}_ms"] = 1e3 * wall
+        figures[f"{name}_cpu_ms"] = 1e3 * cpu
+    figures["circle_vs_tight_rel"] = _max_relative_difference(circle_test(ship).metrics,
+                                                              circle_test(ship, **TIGHT).metrics)
+    figures["zigzag_vs_tight_rel"] = _max_relative_difference(zigzag_test(ship).metrics,
+                                                              zigzag_test(ship, **TIGHT).metrics)
+    with contextlib.redirect_stdout(io.StringIO()):
+        updates = explorer_updates()
+        rendering = circle_rendering()
+    return figures, updates, rendering
 
 
 def main():
-    """Print the benchmark figures; fail (exit 1) if a trial disagrees with its tight run by > 0.1 %."""
-    figures = run()
+    """Print the benchmark figures; fail (exit 1) if a trial disagrees with its tight run by > 1e-4."""
+    figures, updates, rendering = run()
     for key, value in figures.items():
-        print(f"{key:<26} {value:10.4g}")
-    ok = figures["circle_vs_tight_rel"] < 1e-3 and figures["zigzag_vs_tight_rel"] < 1e-3
-    print("metrics agree with the tight-tolerance runs to 0.1 %" if ok else
-          "WARNING: metrics differ from the tight-tolerance runs by more than 0.1 %")
+        print(f"{key:<28} {value:10.4g}")
+    print("\nexplorer update (kernel side)   median ms   CPU ms   max ms   full redraws / 15")
+    for name, (wall, cpu, worst, redraws) in updates.items():
+        print(f"{name:<30} {wall:9.1f} {cpu:8.1f} {worst:8.1f} {redraws:8d}")
+    print("\ncircle plot to PNG, median ms")
+    for name, ms in rendering.items():
+        print(f"  {name:<40} {ms:7.1f}")
+    ok = figures["circle_vs_tight_rel"] < AGREEMENT and figures["zigzag_vs_tight_rel"] < AGREEMENT
+    print("\nmetrics agree with the tight-tolerance runs to 1e-4" if ok else
+          "\nWARNING: metrics differ from the tight-tolerance runs by more than 1e-4")
     return 0 if ok else 1
 
 

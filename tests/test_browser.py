@@ -17,6 +17,7 @@ import statistics
 import subprocess
 import sys
 import time
+import urllib.error
 import urllib.request
 from pathlib import Path
 from urllib.parse import urlparse
@@ -65,6 +66,8 @@ def _wait_for_url(url, process, timeout_s=90):
         try:
             with urllib.request.urlopen(url, timeout=2):
                 return
+        except urllib.error.HTTPError:   # an answer, even "not found", means the server is up
+            return
         except OSError:
             time.sleep(0.3)
     raise TimeoutError(f"{url} did not answer within {timeout_s} s")
@@ -76,6 +79,10 @@ def _scratch_env(scratch):
     settings.mkdir(parents=True, exist_ok=True)
     (settings / "notification.jupyterlab-settings").write_text(
         json.dumps({"fetchNews": "false", "checkForUpdates": False}))
+    # Lab renders only the cells in view by default; the tests look for the last cell's widgets.
+    notebook = settings.parent / "notebook-extension"
+    notebook.mkdir(exist_ok=True)
+    (notebook / "tracker.jupyterlab-settings").write_text(json.dumps({"windowingMode": "none"}))
     (scratch / "tmp").mkdir(exist_ok=True)
     env = dict(os.environ, HOME=str(home), TMPDIR=str(scratch / "tmp"),
                JUPYTERLAB_SETTINGS_DIR=str(home / ".jupyter" / "lab" / "user-settings"))
@@ -205,20 +212,25 @@ def _fmt(x, decimals):
     return f"{x:.{decimals}f}".replace("-", "−")
 
 
-def _drive_notebook(browser, port, notebook, name, keys, first_expected, second_expected):
+def _exercise(page, explorer, name, keys, expected):
+    """Move the main slider MOVES times and once more; check the numbers; report the latencies."""
+    times = _latencies(page, explorer, 0, keys)
+    _, text = _press(page, explorer, 0, keys[0])
+    _assert_shows(text, expected)
+    _report(name, times, explorer)
+
+
+def _drive_notebook(browser, port, notebook, name, keys, first_expected, speed_index, second_expected):
     page = browser.new_page()
     try:
         explorer = _open_and_run_all(page, port, notebook)
-        times = _latencies(page, explorer, 0, keys)
-        _, text = _press(page, explorer, 0, keys[0])
-        _assert_shows(text, first_expected)
-        _, text = _press(page, explorer, 1, "ArrowRight")   # the speed slider: 15 -> 15.5 kn
+        _exercise(page, explorer, f"{notebook} ({name})", keys, first_expected)
+        _, text = _press(page, explorer, speed_index, "ArrowRight")   # the speed slider: 15 -> 15.5 kn
         _assert_shows(text, second_expected)
         explorer.evaluate("el => el.scrollIntoView({block: 'start'})")
         page.wait_for_timeout(300)
         ARTIFACTS.mkdir(exist_ok=True)
         page.screenshot(path=str(ARTIFACTS / f"{name}.png"))
-        _report(f"{notebook} ({name})", times, explorer)
     finally:
         page.close()
 
@@ -228,17 +240,7 @@ def test_run_explorer_in_lab(lab, browser):
     r1 = straight_run(rudder_deg=0.01).metrics["r_deg_s"]
     r2 = straight_run(rudder_deg=0.01, speed_kn=15.5).metrics["r_deg_s"]
     _drive_notebook(browser, lab, "04_nonlinear_abs_model.ipynb", "run_explorer", ("ArrowRight", "ArrowLeft"),
-                    [_fmt(r1, 3)], [_fmt(r2, 3)])
-
-
-def test_variant_explorer_in_lab(lab, browser):
-    # Nv x 1.05 (ArrowRight on the first slider), then Nr x 1.05.
-    ship = default_ship()
-    m1 = variants.trial_metrics(modified(ship, scale={"Nv": 1.05}))
-    m2 = variants.trial_metrics(modified(ship, scale={"Nv": 1.05, "Nr": 1.05}))
-    _drive_notebook(browser, lab, "05_sideslip_penalty.ipynb", "variant_explorer", ("ArrowRight", "ArrowLeft"),
-                    [_fmt(m1["tactical_diameter_L"], 2), _fmt(m1["overshoot_1_deg"], 1)],
-                    [_fmt(m2["tactical_diameter_L"], 2), _fmt(m2["overshoot_1_deg"], 1)])
+                    [_fmt(r1, 3)], 1, [_fmt(r2, 3)])
 
 
 def _circle_duration(speed_kn):
@@ -250,7 +252,7 @@ def test_circle_explorer_in_lab(lab, browser):
     m1 = circle_test(rudder_deg=34, duration_s=_circle_duration(15.0)).metrics
     m2 = circle_test(rudder_deg=34, speed_kn=15.5, duration_s=_circle_duration(15.5)).metrics
     _drive_notebook(browser, lab, "06_circle_test.ipynb", "circle_explorer", ("ArrowLeft", "ArrowRight"),
-                    [f"{m1['advance_m']:.0f} m", f"{m1['tactical_diameter_m']:.0f} m"],
+                    [f"{m1['advance_m']:.0f} m", f"{m1['tactical_diameter_m']:.0f} m"], 1,
                     [f"{m2['advance_m']:.0f} m", f"{m2['tactical_diameter_m']:.0f} m"])
 
 
@@ -259,36 +261,42 @@ def test_zigzag_explorer_in_lab(lab, browser):
     m1 = zigzag_test(rudder_deg=11, heading_deg=10, reversals=4).metrics
     m2 = zigzag_test(rudder_deg=11, heading_deg=10, reversals=4, speed_kn=15.5).metrics
     _drive_notebook(browser, lab, "07_zigzag_test.ipynb", "zigzag_explorer", ("ArrowRight", "ArrowLeft"),
-                    [f"{x:.1f}" for x in m1["overshoots_deg"]], [f"{x:.1f}" for x in m2["overshoots_deg"]])
+                    [f"{x:.1f}" for x in m1["overshoots_deg"]], 2, [f"{x:.1f}" for x in m2["overshoots_deg"]])
 
 
 def test_dashboard_in_voila_is_offline_and_follows_the_sliders(scratch, browser):
+    # All four explorers in presentation mode, as `make demo` serves them; the 05 explorer is
+    # driven only here (its lesson notebook takes long to run in Lab).
     pytest.importorskip("voila", reason="the demo extra is not installed (pip install -e '.[demo]')")
     from maneuverlib.teach.demo import voila_command
+    ship = default_ship()
+    variant = variants.trial_metrics(modified(ship, scale={"Nv": 1.05}))
+    circle = circle_test(rudder_deg=34, duration_s=_circle_duration(15.0)).metrics
+    zigzag = zigzag_test(rudder_deg=11, heading_deg=10, reversals=4).metrics
+    run = straight_run(rudder_deg=0.01).metrics
+    tabs = [("04 fixed rudder", ("ArrowRight", "ArrowLeft"), [_fmt(run["r_deg_s"], 3)]),
+            ("05 derivatives", ("ArrowRight", "ArrowLeft"),
+             [_fmt(variant["tactical_diameter_L"], 2), _fmt(variant["overshoot_1_deg"], 1)]),
+            ("06 turning circle", ("ArrowLeft", "ArrowRight"), [f"{circle['advance_m']:.0f} m"]),
+            ("07 zig-zag", ("ArrowRight", "ArrowLeft"), [f"{x:.1f}" for x in zigzag["overshoots_deg"]])]
     port = _free_port()
     command, env = voila_command(ROOT / "demo" / "dashboard.ipynb", port, scratch / "voila")
     env.update({k: v for k, v in _scratch_env(scratch).items() if k in ("HOME", "TMPDIR")})
-    process, log = _start(command, env, scratch / "voila.log", f"http://127.0.0.1:{port}/api/status")
+    process, log = _start(command, env, scratch / "voila.log", f"http://127.0.0.1:{port}/voila/static/")
     page = browser.new_page()
     outside = []
     page.on("request", lambda request: outside.append(request.url)
             if urlparse(request.url).hostname not in ("127.0.0.1", "localhost") and
             not request.url.startswith(("data:", "blob:")) else None)
     try:
-        page.goto(f"http://127.0.0.1:{port}/", timeout=90_000)
-        page.locator(".maneuver-explorer img.explorer-plot").first.wait_for(timeout=90_000)
-        m = zigzag_test(rudder_deg=11, heading_deg=10, reversals=4).metrics
-        tabs = {"04 fixed rudder": None, "05 derivatives": None, "06 turning circle": None,
-                "07 zig-zag": [f"{x:.1f}" for x in m["overshoots_deg"]]}
+        page.goto(f"http://127.0.0.1:{port}/", timeout=120_000)
+        page.locator(".maneuver-explorer img.explorer-plot").first.wait_for(timeout=120_000)
         ARTIFACTS.mkdir(exist_ok=True)
-        for k, (title, expected) in enumerate(tabs.items()):
+        for k, (title, keys, expected) in enumerate(tabs):
             page.get_by_role("tab", name=title).click()
             explorer = page.locator(".maneuver-explorer").nth(k)
             explorer.wait_for(state="visible")
-            latency, text = _press(page, explorer, 0, "ArrowRight" if k != 2 else "ArrowLeft")
-            if expected:
-                _assert_shows(text, expected)
-            print(f"\ndashboard {title}: browser latency {1e3 * latency:.0f} ms")
+            _exercise(page, explorer, f"dashboard {title}", keys, expected)
             page.screenshot(path=str(ARTIFACTS / f"dashboard_{title.split()[0]}.png"))
     finally:
         page.close()

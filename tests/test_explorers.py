@@ -237,3 +237,26 @@ def test_changes_inside_a_running_event_loop_are_merged_into_one_update():
     asyncio.run(drag())
     assert runs == [30.0]   # one update, with the last value
     assert "30° to port" in explorer.metrics.value
+
+
+def test_dashboard_notebook_is_committed_clean_and_builds_the_four_explorers():
+    from pathlib import Path
+
+    import nbformat
+    nb = nbformat.read(Path(__file__).resolve().parent.parent / "demo" / "dashboard.ipynb", as_version=4)
+    code = [cell for cell in nb.cells if cell.cell_type == "code"]
+    assert all(cell.outputs == [] and cell.execution_count is None for cell in code)
+    source = "\n".join(cell.source for cell in code)
+    assert all(f"{cls.__name__}(present=True)" in source for cls in ALL)
+
+
+def test_offline_voila_template_drops_the_cdn_links(tmp_path):
+    pytest.importorskip("voila")
+    from maneuverlib.teach import demo
+    share = demo.write_offline_template(tmp_path)
+    page = (share / "voila" / "templates" / demo.TEMPLATE / "index.html.j2").read_text()
+    assert "cdn.jsdelivr" not in page and "fontawesome" not in page
+    assert "fontawesome" in demo.lab_template_file().read_text()   # the stock one has them
+    argv, env = demo.voila_command("demo/dashboard.ipynb", 8866, tmp_path)
+    assert "--Voila.ip=127.0.0.1" in argv and f"--template={demo.TEMPLATE}" in argv
+    assert env["JUPYTER_PATH"].startswith(str(share))

@@ -41,7 +41,8 @@ KEPT_COLOR = "0.6"  # the kept run, in grey
 IMO_COLOR = "#c62828"
 # Type sizes in points at DPI = 100 (1 pt = 1.39 px): 12 pt is 16.7 px, the projector minimum.
 FONT_PT = {False: 10.0, True: 12.5}
-FONT_PX = {False: 14, True: 18}
+FONT_PX = {False: 14, True: 17}  # the HTML: controls and metrics
+COLUMN_PX = {False: 400, True: 450}  # the controls column
 # An "overshoot" larger than this is a swing the rudder did not check: outside what a zig-zag measures.
 MEANINGFUL_OVERSHOOT_DEG = 90.0
 
@@ -121,7 +122,7 @@ def _style_html(present):
             f".maneuver-explorer.present-{present} .widget-checkbox label, "
             f".maneuver-explorer.present-{present} .explorer-metrics {{font-size:{px}px}} "
             f".maneuver-explorer .explorer-table td, .maneuver-explorer .explorer-table th "
-            f"{{padding:1px 8px 1px 0}} "
+            f"{{padding:0 10px 0 0;line-height:1.3}} "
             f".maneuver-explorer .explorer-placeholder {{display:flex;align-items:center;"
             f"justify-content:center;border:1px dashed #b00020;box-sizing:border-box;padding:24px;"
             f"font-size:{px + 2}px;color:#b00020;text-align:center}}</style>")
@@ -146,6 +147,14 @@ class Explorer:
         self.rc = {"font.size": FONT_PT[self.present], "axes.titlesize": "medium",
                    "legend.fontsize": "medium", "axes.labelsize": "medium"}
         self.controls = self.make_controls()
+        if self.present:  # wider labels for the larger type
+            for control in self.controls.values():
+                if isinstance(control, (widgets.FloatSlider, widgets.IntSlider, widgets.ToggleButtons)):
+                    control.style.description_width = "215px"
+                if isinstance(control, (widgets.FloatSlider, widgets.IntSlider)):
+                    control.layout.width = "440px"
+                elif isinstance(control, widgets.Checkbox) and self.metrics_below_plot is False:
+                    control.layout.margin = "2px 0 2px 220px"
         self.defaults = {key: control.value for key, control in self.controls.items()}
         width, height = self.size_px
         self.figure = Figure(figsize=(width / DPI, height / DPI), dpi=DPI)
@@ -159,7 +168,8 @@ class Explorer:
         self.placeholder = widgets.HTML(layout=widgets.Layout(width=f"{width}px", height=f"{height}px",
                                                               display="none"))
         self.placeholder.add_class("explorer-placeholder")
-        self.metrics = widgets.HTML(layout=widgets.Layout(min_height="190px", width="390px"))
+        self.metrics = widgets.HTML(layout=widgets.Layout(min_height="190px",
+                                                          width=f"{COLUMN_PX[self.present] - 10}px"))
         self.metrics.add_class("explorer-metrics")
         self.status = widgets.HTML()
         self.status.add_class("explorer-status")
@@ -182,11 +192,11 @@ class Explorer:
         if self.metrics_below_plot:  # a tall column of controls: the numbers go under the plot
             self.metrics.layout = widgets.Layout(width=f"{width}px")
             column = widgets.VBox([title, *self.rows, buttons, self.status],
-                                  layout=widgets.Layout(width="400px", flex="0 0 auto"))
+                                  layout=widgets.Layout(width=f"{COLUMN_PX[self.present]}px", flex="0 0 auto"))
             right = widgets.VBox([*plot, self.metrics], layout=widgets.Layout(flex="0 0 auto"))
         else:
             column = widgets.VBox([title, *self.rows, buttons, self.metrics, self.status],
-                                  layout=widgets.Layout(width="400px", flex="0 0 auto"))
+                                  layout=widgets.Layout(width=f"{COLUMN_PX[self.present]}px", flex="0 0 auto"))
             right = widgets.VBox(plot, layout=widgets.Layout(flex="0 0 auto"))
         box = widgets.HBox([widgets.HTML(_style_html(self.present)), column, right],
                            layout=widgets.Layout(align_items="flex-start"))
@@ -684,7 +694,7 @@ class ZigzagExplorer(Explorer):
 
     def caption_for(self, values):
         return (f"{values['rudder_deg']:g}/{values['heading_deg']:g} zig-zag at {values['speed_kn']:g} kn, "
-                f"first rudder to {values['first_rudder']}")
+                f"{values['first_rudder']} first")
 
     def autoscale(self, ax):
         ax.autoscale_view(scaley=False)
