@@ -258,8 +258,8 @@ def test_circle_explorer_in_lab(lab, browser):
 
 def test_zigzag_explorer_in_lab(lab, browser):
     # The rudder slider starts at 10 deg: ArrowRight moves it to 11 deg (an 11/10 zig-zag); then 15.5 kn.
-    m1 = zigzag_test(rudder_deg=11, heading_deg=10, reversals=4).metrics
-    m2 = zigzag_test(rudder_deg=11, heading_deg=10, reversals=4, speed_kn=15.5).metrics
+    m1 = zigzag_test(rudder_deg=11, heading_deg=10, reversals=3).metrics
+    m2 = zigzag_test(rudder_deg=11, heading_deg=10, reversals=3, speed_kn=15.5).metrics
     _drive_notebook(browser, lab, "07_zigzag_test.ipynb", "zigzag_explorer", ("ArrowRight", "ArrowLeft"),
                     [f"{x:.1f}" for x in m1["overshoots_deg"]], 2, [f"{x:.1f}" for x in m2["overshoots_deg"]])
 
@@ -272,7 +272,7 @@ def test_dashboard_in_voila_is_offline_and_follows_the_sliders(scratch, browser)
     ship = default_ship()
     variant = variants.trial_metrics(modified(ship, scale={"Nv": 1.05}))
     circle = circle_test(rudder_deg=34, duration_s=_circle_duration(15.0)).metrics
-    zigzag = zigzag_test(rudder_deg=11, heading_deg=10, reversals=4).metrics
+    zigzag = zigzag_test(rudder_deg=11, heading_deg=10, reversals=3).metrics
     run = straight_run(rudder_deg=0.01).metrics
     tabs = [("04 fixed rudder", ("ArrowRight", "ArrowLeft"), [_fmt(run["r_deg_s"], 3)]),
             ("05 derivatives", ("ArrowRight", "ArrowLeft"),

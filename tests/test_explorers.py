@@ -149,8 +149,8 @@ def test_zigzag_explorer_shows_imo_verdict_only_for_standard_tests(explorers):
 def test_zigzag_explorer_matches_the_library_for_starboard_first_and_instant_rudder(explorers):
     explorer = explorers[widgets.ZigzagExplorer]
     explorer.reset()
-    explorer.set_values(first_rudder="starboard", instant=True, reversals=3)
-    m = zigzag_test(rudder_deg=10, heading_deg=10, rate_deg_s=None, reversals=3, first_rudder="starboard").metrics
+    explorer.set_values(first_rudder="starboard", instant=True, reversals=4)
+    m = zigzag_test(rudder_deg=10, heading_deg=10, rate_deg_s=None, reversals=4, first_rudder="starboard").metrics
     assert all(f"{x:.1f}" in explorer.metrics.value for x in m["overshoots_deg"])
     # "positive to port": a starboard-first zig-zag starts downwards
     t, to_port = explorer.heading_line.get_data()

@@ -659,7 +659,7 @@ class ZigzagExplorer(Explorer):
             "speed_kn": _slider("approach speed", 15.0, 4.0, 20.0, 0.5, "kn"),
             "rate_deg_s": _slider("rudder rate", DEFAULT_RUDDER_RATE_DEG_S, 0.5, 10.0, 0.01, "deg/s", ".2f"),
             "instant": _checkbox("instantaneous rudder"),
-            "reversals": _slider("reversals", 4, 2, self.max_reversals, 1, "", integer=True),
+            "reversals": _slider("reversals", 3, 2, self.max_reversals, 1, "", integer=True),
             "first_rudder": _toggle("first rudder to", ["port", "starboard"], "port"),
         }
 
@@ -810,7 +810,7 @@ class VariantExplorer(Explorer):
         for key, control in self.controls.items():
             if key.startswith("off_"):
                 names = ", ".join(DERIVATIVE_GROUPS[key[4:]])
-                control.layout = widgets.Layout(width="165px", margin="1px 0 1px 4px")
+                control.layout = widgets.Layout(width="215px" if self.present else "165px", margin="1px 0 1px 4px")
                 rows.append(widgets.HBox([control, widgets.HTML(f"<div style='color:#555;font-size:90%;"
                                                                 f"line-height:1.25'>{names}</div>",
                                                                 layout=widgets.Layout(width="230px"))]))
