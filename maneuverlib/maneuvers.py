@@ -4,6 +4,7 @@ Each trial returns a :class:`TrialResult`: the time series as a DataFrame (index
 and degrees) and ``metrics``, a dict of named numbers in metres, seconds and degrees.
 Rudder sign convention: positive ``rudder_deg`` turns the ship to port (docs/model.md §2).
 """
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -46,17 +47,39 @@ class Mark:
     heading_deg: float
 
 
+class _BuiltOnFirstRead:
+    """A dataclass field that also accepts a zero-argument function: the first read calls it and
+    keeps what it returns. ``TrialResult.series`` is one: a trial's metrics need no DataFrame, and
+    building the frame took about a quarter of a turning circle's time."""
+
+    def __set_name__(self, owner, name):
+        self._slot = f"_{name}_value"
+
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            raise AttributeError("no default")  # tells dataclasses that the field is required
+        value = obj.__dict__[self._slot]
+        if callable(value) and not isinstance(value, pd.DataFrame):
+            value = value()
+            obj.__dict__[self._slot] = value
+        return value
+
+    def __set__(self, obj, value):
+        obj.__dict__[self._slot] = value
+
+
 @dataclass(frozen=True)
 class TrialResult:
     """A simulated trial: its kind, settings, time series, metrics (numbers only) and marks.
 
-    ``turn_side`` is "port" or "starboard": the side of the turn (circle, initial turning) or of
-    the first rudder (zig-zag); empty where it does not apply.
+    ``series`` is a DataFrame; a trial passes a function that builds it, and the frame is built
+    the first time it is read (then kept). ``turn_side`` is "port" or "starboard": the side of the
+    turn (circle, initial turning) or of the first rudder (zig-zag); empty where it does not apply.
     """
 
     kind: str
     settings: dict
-    series: pd.DataFrame
+    series: pd.DataFrame = _BuiltOnFirstRead()
     metrics: dict
     marks: dict = field(default_factory=dict)  # name -> Mark
     L_m: float = float("nan")
@@ -157,7 +180,7 @@ def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, ra
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, duration_s=duration,
                     rate_deg_s=rate_deg_s)
-    return TrialResult("straight", settings, trajectory.frame(sample_s), final, L_m=ship.L_m)
+    return TrialResult("straight", settings, functools.partial(trajectory.frame, sample_s), final, L_m=ship.L_m)
 
 
 def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
@@ -204,7 +227,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
                                 rtol=rtol, atol=atol)
     x_e, y_e, psi_e = state[3], state[4], state[5]
     watch = [Crossing(f"turned_{angle}", _heading_change(psi_e, turn, angle), 0)
-             for angle in (10, 90, 180, 360)]
+             for angle in (90, 180, 360)]
     # Without a duration the turn phase stops at 360 deg and is then extended window by window.
     stop = watch.pop() if duration is None else None
     t, state, _ = run_phase(model, trajectory, t, state,
@@ -247,7 +270,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, execute_s=execute,
                     rate_deg_s=rate_deg_s, duration_s=t)
     validate.sample_s("sample_s", sample_s, t)
-    return TrialResult("circle", settings, trajectory.frame(sample_s),
+    return TrialResult("circle", settings, functools.partial(trajectory.frame, sample_s),
                        {k: float(v) for k, v in metrics.items()}, marks, L_m=ship.L_m,
                        turn_side=_side(turn))
 
@@ -259,8 +282,12 @@ def _heading_change(psi_ref, turn, angle_deg):
 
 
 def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
-                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, reversals=4, sample_s=1.0, rtol=RTOL, atol=ATOL):
-    """Return a TrialResult of a zig-zag rudder_deg/heading_deg; the first rudder is to port.
+                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, reversals=4, sample_s=1.0, rtol=RTOL, atol=ATOL,
+                first_rudder="port"):
+    """Return a TrialResult of a zig-zag rudder_deg/heading_deg; the first rudder to first_rudder.
+
+    ``rudder_deg`` is the size of the rudder angle (> 0); ``first_rudder`` is "port" (the default)
+    or "starboard", the side of the first rudder and so of the first turn.
 
     The rudder is executed at t = 0. Each reversal happens when the heading has changed by
     heading_deg to the side of the turn; the run ends at the heading's extreme after the last of
@@ -271,8 +298,10 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
     command = gear.command_rad(rudder_deg)
     if command <= 0:
-        raise validate.InputError(f"rudder_deg must be > 0 for a zig-zag (first rudder to port), "
+        raise validate.InputError(f"rudder_deg must be > 0 for a zig-zag (first_rudder gives the side), "
                                   f"at most {gear.max_rudder_deg:g} deg, got {rudder_deg!r}")
+    if first_rudder not in ("port", "starboard"):
+        raise validate.InputError(f"first_rudder must be 'port' or 'starboard', got {first_rudder!r}")
     heading_deg = validate.in_range("heading_deg", heading_deg, *validate.HEADING_RANGE_DEG, "deg")
     check = math.radians(heading_deg)
     reversals = validate.integer("reversals", reversals, *validate.REVERSALS_RANGE)
@@ -283,6 +312,8 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     state = _initial_state(u_c)
     t, psi0 = 0.0, 0.0
     side = -1.0  # positive rudder turns to port: the heading decreases first
+    if first_rudder == "starboard":
+        command, side = -command, 1.0
     reversal_times, extremes, marks = [], [], {"execute": _mark(0.0, state)}
     yaw_extreme = Crossing("yaw_extreme", lambda _t, y: y[2], 0)
     for k in range(reversals + 1):
@@ -324,10 +355,10 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
         "reversal_times_s": [float(x) for x in reversal_times],
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=heading_deg,
-                    rate_deg_s=rate_deg_s, reversals=reversals)
+                    rate_deg_s=rate_deg_s, reversals=reversals, first_rudder=first_rudder)
     validate.sample_s("sample_s", sample_s, t)
-    return TrialResult("zigzag", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m,
-                       turn_side="port")
+    return TrialResult("zigzag", settings, functools.partial(trajectory.frame, sample_s), metrics, marks,
+                       L_m=ship.L_m, turn_side=first_rudder)
 
 
 def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
@@ -350,7 +381,7 @@ def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=
                                                 "an initial turning test"))
     metrics = {"distance_m": trajectory.track_length_m(), "time_s": t}
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=change, rate_deg_s=rate_deg_s)
-    return TrialResult("initial_turning", settings, trajectory.frame(1.0), metrics,
+    return TrialResult("initial_turning", settings, functools.partial(trajectory.frame, 1.0), metrics,
                        {"turned": _mark(t, state)}, L_m=ship.L_m, turn_side=_side(turn))
 
 
@@ -410,5 +441,5 @@ def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL
     metrics = {"track_reach_m": trajectory.track_length_m(), "head_reach_m": float(state[3]),
                "lateral_deviation_m": float(state[4]), "time_to_stop_s": float(t)}
     settings = dict(speed_kn=speed_kn, astern_command_kn=astern)
-    return TrialResult("crash_stop", settings, trajectory.frame(1.0), metrics,
+    return TrialResult("crash_stop", settings, functools.partial(trajectory.frame, 1.0), metrics,
                        {"stopped": _mark(t, state)}, L_m=ship.L_m)
