@@ -1,27 +1,42 @@
 # The course's two everyday commands are `make lab` and `make test` (see README.md).
 PYTHON ?= python3
 VENV   ?= .venv
+PORT   ?= 8888
 PY     := $(VENV)/bin/python
-STAMP  := $(VENV)/.installed-stamp
-ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
+# Quiet installs: pip's log goes to a file and is shown only if the install fails.
+PIP    := PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_ROOT_USER_ACTION=ignore $(PY) -m pip install -c constraints.txt
+LOG    := $(VENV)/install.log
+RUNTIME_STAMP := $(VENV)/.runtime-stamp
+TEST_STAMP    := $(VENV)/.test-stamp
+# The test command of the README and of CI: files spread over 2 workers, each file on one worker
+# (nbval runs a notebook's cells in one kernel), and the slowest tests listed at the end.
+PYTEST_ARGS ?= -n 2 --dist loadfile --durations=15
 
-.PHONY: lab test venv lock bench student report clean
+.PHONY: lab test venv runtime lock bench student report site clean
 
-venv: $(STAMP)
-
-# The venv is rebuilt when the dependency list or the pinned versions change.
-$(STAMP): pyproject.toml constraints.txt
+$(PY):
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e '.[test]'
+
+# `make lab` needs only the runtime: the library, JupyterLab, ipywidgets.
+runtime: $(RUNTIME_STAMP)
+$(RUNTIME_STAMP): pyproject.toml constraints.txt | $(PY)
+	@echo "Installing the course into $(VENV) (runtime only; pip log: $(LOG))"
+	@$(PIP) -e . >$(LOG) 2>&1 || { cat $(LOG); exit 1; }
 	@touch $@
 
-lab: venv
-	$(PY) -m ipykernel install --user --name maneuverlib --display-name "Python (maneuverlib course)" >/dev/null
-	$(PY) -m jupyterlab --ServerApp.root_dir=notebooks $(ROOT_FLAG)
+# `make test` (and `make venv`) add the course tooling, the test tools and the site builder.
+venv: $(TEST_STAMP)
+$(TEST_STAMP): $(RUNTIME_STAMP)
+	@echo "Installing the test, course and site extras into $(VENV) (pip log: $(LOG))"
+	@$(PIP) -e '.[test,site]' >$(LOG) 2>&1 || { cat $(LOG); exit 1; }
+	@touch $@
+
+# Serve workspace/ (your copy of the notebooks, made on the first run) on localhost:$(PORT).
+lab: runtime
+	@$(PY) -m maneuverlib.course.lab --port $(PORT)
 
 test: venv
-	$(PY) -m pytest
+	$(PY) -m pytest $(PYTEST_ARGS)
 
 bench: venv
 	$(PY) benchmarks/bench.py
@@ -30,18 +45,27 @@ student: venv
 	$(PY) -m maneuverlib student --out build/student
 
 report: venv
-	$(PY) -m maneuverlib report --out build/report
+	$(PY) -m maneuverlib report --out build/report --force
+
+# The course as a static website, executed, readable offline: build/site/html/index.html.
+site: venv
+	$(PY) -m maneuverlib.course.site --out build/site
 
 # Re-resolve the newest versions and write them to constraints.txt (then run `make test`).
 lock:
 	rm -rf build/lock-venv
 	$(PYTHON) -m venv build/lock-venv
 	build/lock-venv/bin/pip install --quiet --upgrade pip
-	build/lock-venv/bin/pip install --quiet -e '.[test]'
+	build/lock-venv/bin/pip install --quiet -e '.[test,site]'
 	{ echo "# Exact versions CI and \`make lab\` install (pip install -c constraints.txt)."; \
 	  echo "# Refresh with \`make lock\` (see README, 'Keeping the course reproducible')."; \
 	  build/lock-venv/bin/pip freeze --exclude-editable | grep -v '^maneuverlib'; } > constraints.txt
 	rm -rf build/lock-venv
 
+# Removes what `make lab`/`make test` installed (the venv holds the kernel and the Lab settings) and
+# the builds; a course kernel that older versions registered in ~/.local for this venv goes too.
+# Your workspace/ stays: it is your work.
+OLD_KERNEL := $(HOME)/.local/share/jupyter/kernels/maneuverlib
 clean:
 	rm -rf $(VENV) build artifacts
+	@if grep -qs "$(CURDIR)/$(VENV)/" "$(OLD_KERNEL)/kernel.json"; then rm -rf "$(OLD_KERNEL)"; echo "removed $(OLD_KERNEL)"; fi

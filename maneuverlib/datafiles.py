@@ -1,13 +1,16 @@
 """Reading the course's TOML data files, where every number carries a unit and a source."""
 import tomllib
+from importlib import resources
 from pathlib import Path
 
 from . import validate
 
 
 def data_dir():
-    """Return the repository's `data/` folder (the course is installed in editable mode)."""
-    return Path(__file__).resolve().parent.parent / "data"
+    """Return the folder of the course's data files: the checkout's data/ or the installed copy."""
+    # pyproject maps the package maneuverlib.data onto the top-level data/: an editable install
+    # reads the checkout's files, a wheel its own copy of them.
+    return Path(str(resources.files("maneuverlib.data")))
 
 
 def data_path(*parts):

@@ -8,5 +8,11 @@ def repository_root():
 
 
 def notebooks_dir():
-    """Return the course's notebooks folder of the checkout."""
-    return repository_root() / "notebooks"
+    """Return the course's notebooks folder of the checkout, or raise FileNotFoundError outside one."""
+    folder = repository_root() / "notebooks"
+    if not (folder.is_dir() and (repository_root() / "pyproject.toml").is_file()):
+        # An installed wheel holds the library and its data, not the course: say so in one line.
+        raise FileNotFoundError(
+            f"the course tooling needs a source checkout of the course (git clone + make lab); "
+            f"no notebooks/ folder beside the package at {repository_root()}")
+    return folder
