@@ -107,7 +107,9 @@ def cmd_student(args):
 
 def cmd_report(args):
     from .course.report import build_report
-    print(build_report(args.out))
+    files = build_report(args.out, force=args.force)
+    print(files.html)
+    print(files.pdf if files.pdf else "no PDF: no Chromium found (Debian: apt-get install chromium)")
 
 
 def build_parser():
@@ -158,8 +160,9 @@ def build_parser():
     p = sub.add_parser("student", help="write the student edition of the notebooks")
     p.add_argument("--out", default="build/student", help="output folder (default build/student)")
     p.set_defaults(func=cmd_student)
-    p = sub.add_parser("report", help="run the M3 report notebook and export it to HTML without code")
+    p = sub.add_parser("report", help="run the M3 report notebook and export it to HTML and PDF without code")
     p.add_argument("--out", default="build/report", help="output folder (default build/report)")
+    p.add_argument("--force", action="store_true", help="overwrite a report already in the folder")
     p.set_defaults(func=cmd_report)
     return parser
 

@@ -1,4 +1,9 @@
-"""Notebooks are committed without outputs, and the warning guard of conftest really fails a cell."""
+"""Notebooks are committed without outputs, and the warning guard of conftest really fails a cell.
+
+The check reads what git holds (the index: what the next commit will contain), not the working files,
+so outputs that a Lab autosaved into a working copy do not count until they are staged.
+"""
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -7,23 +12,67 @@ import nbformat
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+
+
+def committed_notebooks(repo):
+    """Return {path relative to repo: notebook as git's index holds it} for notebooks/*.ipynb."""
+    if shutil.which("git") is None or not (Path(repo) / ".git").exists():
+        # Not a git checkout (e.g. an unpacked archive): the files are what there is.
+        return {str(p.relative_to(repo)): nbformat.read(p, as_version=4)
+                for p in sorted((Path(repo) / "notebooks").glob("*.ipynb"))}
+    names = subprocess.run(["git", "ls-files", "--", "notebooks/*.ipynb"], cwd=repo, check=True,
+                           capture_output=True, text=True).stdout.split()
+    return {name: nbformat.reads(subprocess.run(["git", "show", f":{name}"], cwd=repo, check=True,
+                                                capture_output=True, text=True).stdout, as_version=4)
+            for name in sorted(names)}
+
+
+def output_problems(name, nb):
+    """Return one line per code cell of nb that holds outputs or an execution count."""
+    problems = []
+    for index, cell in enumerate(nb.cells):
+        if cell.cell_type == "code":
+            if cell.outputs:
+                problems.append(f"{name} cell {index} holds outputs")
+            if cell.execution_count is not None:
+                problems.append(f"{name} cell {index} holds an execution count")
+    return problems
+
+
+COMMITTED = committed_notebooks(ROOT)
+NOTEBOOKS = sorted(COMMITTED)
 EXPECTED = ["01_free_fall", "02_ball_path", "03_linear_model", "04_nonlinear_abs_model",
             "05_sideslip_penalty", "06_circle_test", "07_zigzag_test", "m1_full_scale_trial",
             "m2_own_problem", "m3_report"]
 
 
 def test_the_course_is_exactly_its_notebooks_in_order():
-    assert [p.stem for p in NOTEBOOKS] == EXPECTED
+    assert [Path(name).stem for name in NOTEBOOKS] == EXPECTED
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
-def test_notebook_has_no_outputs_or_execution_counts(path):
-    nb = nbformat.read(path, as_version=4)
-    for index, cell in enumerate(nb.cells):
-        if cell.cell_type == "code":
-            assert cell.outputs == [], f"{path.name} cell {index} holds outputs"
-            assert cell.execution_count is None, f"{path.name} cell {index} holds an execution count"
+@pytest.mark.parametrize("name", NOTEBOOKS, ids=lambda name: Path(name).name)
+def test_notebook_has_no_outputs_or_execution_counts(name):
+    assert output_problems(name, COMMITTED[name]) == []
+
+
+@pytest.mark.skipif(shutil.which("git") is None, reason="needs git")
+def test_the_check_reads_the_index_not_the_working_file(tmp_path):
+    def git(*args):
+        subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=tmp_path, check=True,
+                       capture_output=True)
+    git("init", "-q")
+    (tmp_path / "notebooks").mkdir()
+    path = tmp_path / "notebooks" / "x.ipynb"
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1")])
+    nbformat.write(nb, path)
+    git("add", "notebooks/x.ipynb")
+    git("commit", "-qm", "clean")
+    nb.cells[0].outputs = [nbformat.v4.new_output("execute_result", {"text/plain": "2"}, execution_count=1)]
+    nb.cells[0].execution_count = 1
+    nbformat.write(nb, path)  # what a Lab's autosave does to a served notebook
+    assert output_problems("x", committed_notebooks(tmp_path)["notebooks/x.ipynb"]) == []
+    git("add", "notebooks/x.ipynb")  # staged, it would be committed: now the check sees it
+    assert len(output_problems("x", committed_notebooks(tmp_path)["notebooks/x.ipynb"])) == 2
 
 
 # A ship 5 % off in one derivative: a notebook whose asserts pin its numbers must stop.

@@ -1,9 +1,74 @@
-"""Assignment M3: `make report` builds a standalone HTML report without code cells."""
+"""Assignment M3: `make report` writes an HTML report without code that needs no network, and its PDF."""
+import re
+
+import pytest
+from offline_browser import CHROMIUM, offline_page, rendered, require_browser
+
+from maneuverlib.cli import main
+from maneuverlib.course import report
 from maneuverlib.course.report import build_report
 
 
-def test_report_builds_html_without_code(tmp_path):
-    html = build_report(tmp_path).read_text(encoding="utf-8")
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """The report built once for the whole file (running the notebook is the slow part)."""
+    return build_report(tmp_path_factory.mktemp("report"), pdf=CHROMIUM is not None)
+
+
+@pytest.fixture(scope="module")
+def html(built):
+    return built.html.read_text(encoding="utf-8")
+
+
+def test_report_builds_html_without_code(html):
     assert "Executive summary" in html and "All criteria are met" in html
     assert "turning: tactical diameter" in html         # the IMO table is in it
     assert "import math" not in html and "def " not in html and "display(" not in html
+
+
+def test_report_tables_have_plain_headers_with_units(html):
+    for header in ("tactical diameter [m]", "time to 90° [s]", "drag along the path [% of R]", "Limit", "Unit"):
+        assert header in html
+    for python_name in ("advance_m", "tactical_diameter_m", "delta_X_pct_R", "path_drag_kN", "beta_deg"):
+        assert python_name not in html
+
+
+def test_report_html_loads_no_script_from_the_network(built, html):
+    assert re.findall(r'(?:src|href)="https?://[^"]*"', html) == []
+    assert 'src="mathjax/tex-mml-chtml.js"' in html
+    assert (built.html.parent / "mathjax" / "tex-mml-chtml.js").is_file()
+
+
+def test_report_math_renders_offline_with_no_raw_dollar(built):
+    with offline_page() as (page, blocked):
+        equations, text, images = rendered(page, built.html.resolve().as_uri())
+    assert blocked == []
+    assert equations >= 5          # v' = v/u, r' = rL/u, N_r, ... typeset by the local MathJax
+    assert "$" not in text         # no TeX left as text
+    assert images >= 1             # the trial figure
+
+
+def test_report_pdf_has_pages(built):
+    require_browser()
+    data = built.pdf.read_bytes()
+    assert data.startswith(b"%PDF")
+    assert len(re.findall(rb"/Type\s*/Page[^s]", data)) >= 2
+
+
+def test_out_that_is_a_file_fails_before_the_notebook_runs(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(report, "execute", lambda *a, **k: pytest.fail("the notebook ran"))
+    existing = tmp_path / "report.html"
+    existing.write_text("mine")
+    assert main(["report", "--out", str(existing)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "is an existing file" in err
+    assert existing.read_text() == "mine"
+
+
+def test_report_refuses_to_overwrite_without_force(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(report, "execute", lambda *a, **k: pytest.fail("the notebook ran"))
+    (tmp_path / "m3_report.html").write_text("handed in")
+    assert main(["report", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "--force" in err
+    assert (tmp_path / "m3_report.html").read_text() == "handed in"

@@ -1,24 +1,107 @@
-"""Assignment M3: run the report notebook and export it to standalone HTML without code cells."""
+"""Assignment M3: run the report notebook and export it without code cells, as HTML and as PDF.
+
+The HTML needs no network: MathJax 3 is copied next to it (``mathjax/``) and no script comes from a
+CDN. The PDF is printed from that HTML by a headless Chromium, after MathJax has typeset the page.
+"""
+import dataclasses
+import shutil
+import subprocess
+import tempfile
 from pathlib import Path
 
-import nbformat
-
+from .mathjax import install_mathjax
 from .paths import notebooks_dir
+from .run import execute
+
+# The lab template without its CDN scripts (require.js and mermaid are not used by the report) and
+# with MathJax 3 configured for the $...$ and $$...$$ of the notebooks' markdown.
+TEMPLATE = r"""{%- extends 'index.html.j2' -%}
+{%- block html_head_js_requirejs -%}{%- endblock html_head_js_requirejs -%}
+{%- block html_head_js_mermaidjs -%}{%- endblock html_head_js_mermaidjs -%}
+{%- block html_head_js_mathjax -%}
+<script>
+window.MathJax = {
+  tex: {inlineMath: [["$", "$"], ["\\(", "\\)"]], displayMath: [["$$", "$$"], ["\\[", "\\]"]],
+        processEscapes: true, processEnvironments: true, tags: "ams"},
+  options: {ignoreHtmlClass: "tex2jax_ignore", processHtmlClass: "tex2jax_process"}
+};
+</script>
+<script src="{{ resources.mathjax_url }}"></script>
+{%- endblock html_head_js_mathjax -%}
+"""
+PDF_BUDGET_MS = 20000  # virtual time for MathJax to typeset before printing; costs no real time
 
 
-def build_report(out_dir, notebook=None, timeout_s=300):
-    """Execute the report notebook and write it as HTML without input cells; return the HTML path."""
-    from nbclient import NotebookClient
+@dataclasses.dataclass(frozen=True)
+class ReportFiles:
+    """The report as written: the HTML page and the PDF (None where no Chromium was found)."""
+
+    html: Path
+    pdf: Path | None
+
+
+def find_chromium():
+    """Return the path of a Chromium/Chrome executable, or None."""
+    for name in ("chromium", "chromium-browser", "google-chrome", "chrome"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def check_out_dir(out_dir, names, force=False):
+    """Raise ValueError if out_dir is a file or would overwrite one of names without force; return out_dir."""
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ValueError(f"--out {out_dir} is an existing file; give a folder for the report")
+    if not force:
+        existing = [str(out_dir / name) for name in names if (out_dir / name).exists()]
+        if existing:
+            raise ValueError(f"{', '.join(existing)} exists; pass --force to overwrite")
+    return out_dir
+
+
+def to_html(nb, out_dir, stem):
+    """Write the executed notebook nb as out_dir/stem.html without code, MathJax beside it; return the path."""
+    import jinja2
     from nbconvert import HTMLExporter
-
-    notebook = Path(notebook) if notebook else notebooks_dir() / "m3_report.ipynb"
-    nb = nbformat.read(notebook, as_version=4)
-    NotebookClient(nb, timeout=timeout_s, kernel_name="python3",
-                   resources={"metadata": {"path": str(notebook.parent)}}).execute()
-    exporter = HTMLExporter(exclude_input=True, exclude_input_prompt=True, exclude_output_prompt=True)
-    body, _ = exporter.from_notebook_node(nb)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    target = out_dir / (notebook.stem + ".html")
+    entry = install_mathjax(out_dir / "mathjax")
+    exporter = HTMLExporter(exclude_input=True, exclude_input_prompt=True, exclude_output_prompt=True,
+                            extra_loaders=[jinja2.DictLoader({"report.html.j2": TEMPLATE})],
+                            template_file="report.html.j2",
+                            mathjax_url=entry.relative_to(out_dir).as_posix())
+    body, _ = exporter.from_notebook_node(nb, resources={"metadata": {"name": stem}})
+    target = out_dir / f"{stem}.html"
     target.write_text(body, encoding="utf-8")
     return target
+
+
+def print_pdf(html, pdf, chromium=None, timeout_s=120):
+    """Print the HTML page to pdf with headless Chromium once MathJax is done; return pdf's path."""
+    chromium = chromium or find_chromium()
+    if chromium is None:
+        raise FileNotFoundError("no Chromium to print the PDF (Debian: apt-get install chromium)")
+    html, pdf = Path(html).resolve(), Path(pdf).resolve()
+    with tempfile.TemporaryDirectory() as profile:  # its own profile: several prints may run at once
+        subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+                        "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                        f"--user-data-dir={profile}", "--no-pdf-header-footer",
+                        f"--virtual-time-budget={PDF_BUDGET_MS}", f"--print-to-pdf={pdf}", html.as_uri()],
+                       check=True, capture_output=True, timeout=timeout_s)
+    if not pdf.exists() or pdf.stat().st_size == 0:
+        raise RuntimeError(f"Chromium wrote no PDF at {pdf}")
+    return pdf
+
+
+def build_report(out_dir, notebook=None, timeout_s=300, force=False, pdf=True):
+    """Execute the report notebook and write it as HTML (and PDF) without input cells; return ReportFiles."""
+    notebook = Path(notebook) if notebook else notebooks_dir() / "m3_report.ipynb"
+    names = [f"{notebook.stem}.html"] + ([f"{notebook.stem}.pdf"] if pdf else [])
+    out_dir = check_out_dir(out_dir, names, force)  # before the notebook runs: fail fast
+    html = to_html(execute(notebook, timeout_s), out_dir, notebook.stem)
+    printed = None
+    if pdf and find_chromium():
+        printed = print_pdf(html, out_dir / f"{notebook.stem}.pdf")
+    return ReportFiles(html, printed)

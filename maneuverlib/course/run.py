@@ -1,0 +1,17 @@
+"""Running a course notebook top to bottom in a fresh kernel of this environment."""
+from pathlib import Path
+
+import nbformat
+
+
+def execute(notebook, timeout_s=300):
+    """Return the notebook at path, executed in a fresh python3 kernel with the notebook's folder as cwd."""
+    from nbclient import NotebookClient
+    from traitlets.config import Config
+    notebook = Path(notebook)
+    nb = nbformat.read(notebook, as_version=4)
+    # Curve-encrypted channels where the kernel offers them: no plain-TCP warning from the kernel.
+    config = Config({"KernelManager": {"transport_encryption": "auto"}})
+    NotebookClient(nb, config=config, timeout=timeout_s, kernel_name="python3",
+                   resources={"metadata": {"path": str(notebook.parent)}}).execute()
+    return nb
