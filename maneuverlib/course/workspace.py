@@ -8,6 +8,7 @@ each copy was made from, so an update is offered once. Standard library only: `m
 before any course extra is installed.
 """
 import argparse
+import contextlib
 import dataclasses
 import datetime
 import filecmp
@@ -50,10 +51,8 @@ def _link_data(workspace, data):
     link = workspace / "data"
     if link.exists() or link.is_symlink():
         return
-    try:
+    with contextlib.suppress(OSError):  # no symlinks (some Windows setups): the notebooks find the data anyway
         link.symlink_to(os.path.relpath(data, workspace), target_is_directory=True)
-    except OSError:  # no symlinks (some Windows setups): the notebooks find the data anyway
-        pass
 
 
 def sync_workspace(workspace=None, notebooks=None, data=None, today=None):
