@@ -1,4 +1,5 @@
 """Running a course notebook top to bottom in a fresh kernel of this environment."""
+import asyncio
 from pathlib import Path
 
 import nbformat
@@ -12,6 +13,8 @@ def execute(notebook, timeout_s=300):
     nb = nbformat.read(notebook, as_version=4)
     # Curve-encrypted channels where the kernel offers them: no plain-TCP warning from the kernel.
     config = Config({"KernelManager": {"transport_encryption": "auto"}})
-    NotebookClient(nb, config=config, timeout=timeout_s, kernel_name="python3",
-                   resources={"metadata": {"path": str(notebook.parent)}}).execute()
+    client = NotebookClient(nb, config=config, timeout=timeout_s, kernel_name="python3",
+                            resources={"metadata": {"path": str(notebook.parent)}})
+    # An event loop of our own, closed at the end (also when run in a worker thread).
+    asyncio.run(client.async_execute())
     return nb

@@ -1,0 +1,78 @@
+"""`make site`: the course as a static Jupyter Book that renders its equations and figures offline.
+
+The test builds the site with every notebook as a page (so every page's markdown goes through the
+builder) but executes only the lesson it opens, 06 (math, tables, figures and an explorer), to keep
+the suite short; `make site` executes them all. A local HTTP server serves the HTML and a Chromium
+that may load only local addresses opens the front page and the lesson.
+"""
+import functools
+import http.server
+import re
+import threading
+
+import pytest
+from offline_browser import offline_page, rendered
+
+from maneuverlib.course.site import LIVE_NOTE, build_site, course_notebooks
+
+pytestmark = pytest.mark.slow
+LESSON = "06_circle_test"
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    return build_site(tmp_path_factory.mktemp("site"), run_only={LESSON})
+
+
+@pytest.fixture(scope="module")
+def server(site):
+    """Yield the base URL of a loopback HTTP server for the site's HTML."""
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=site.html_dir))
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}"
+    httpd.shutdown()
+    httpd.server_close()
+
+
+def test_every_notebook_is_a_page_in_course_order(site):
+    stems = [p.stem for p in course_notebooks()]
+    toc = (site.html_dir.parents[1] / "src" / "_toc.yml").read_text()
+    assert re.findall(r"file: notebooks/(\w+)", toc) == [s for s in stems if s != "00_course"]
+    for stem in stems:
+        assert (site.html_dir / "notebooks" / f"{stem}.html").is_file(), stem
+    assert site.front_page.is_file()
+
+
+def test_no_page_loads_a_script_or_style_from_the_network(site):
+    for page in site.html_dir.rglob("*.html"):
+        text = page.read_text(encoding="utf-8")
+        assert re.findall(r'<(?:script|link)[^>]*(?:src|href)="(?:https?:)?//[^"]*"', text) == [], page.name
+        assert "widget-state+json" not in text and "embed-amd" not in text, page.name
+    assert (site.html_dir / "mathjax3" / "tex-mml-chtml.js").is_file()
+
+
+def test_the_explorer_is_its_static_figure_with_a_note(site):
+    text = (site.html_dir / "notebooks" / f"{LESSON}.html").read_text(encoding="utf-8")
+    note = text.find("explorer-note")
+    assert note > 0 and "live in JupyterLab" in LIVE_NOTE
+    assert "<img" in text[text.rfind("<img", 0, note) - 10:note]  # the explorer's figure precedes its note
+    assert "explorer-table" in text                                # and its metrics
+
+
+def test_front_page_and_a_lesson_render_equations_and_figures_offline(site, server):
+    with offline_page() as (page, blocked):
+        page.goto(f"{server}/{site.front_page.relative_to(site.html_dir).as_posix()}", wait_until="load")
+        assert "Ship maneuverability" in page.title()
+        assert page.locator(f"a[href*='{LESSON}']").count() >= 1          # the course map links the lessons
+        equations, text, images = rendered(page, f"{server}/notebooks/{LESSON}.html")
+        row = page.locator("tr", has_text="once the turn is steady")
+        cells, in_table, row_text = row.locator("td").count(), row.locator("mjx-container").count(), row.inner_text()
+    assert blocked == []
+    assert equations >= 10 and images >= 3
+    assert "$" not in text
+    # The absolute value inside a table cell's math: the row keeps its two cells and the math renders.
+    assert cells == 2 and in_table == 1 and "$" not in row_text
