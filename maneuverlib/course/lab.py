@@ -45,7 +45,11 @@ def lab_command(workspace, port, token, open_browser, is_root=None):
     argv = [sys.executable, "-m", "jupyterlab",
             f"--ServerApp.root_dir={workspace}", "--ServerApp.ip=localhost", f"--ServerApp.port={port}",
             "--ServerApp.port_retries=0",  # a busy port is an error, not a silent move to another URL
-            f"--IdentityProvider.token={token}", "--ServerApp.log_level=WARN", "--LabApp.news_url=None"]
+            f"--IdentityProvider.token={token}", "--LabApp.news_url=None",
+            # The server's warnings are not the student's to act on ("notebook not trusted" for a fresh
+            # copy, a websocket ping setting of the server itself): errors only. The kernels' own
+            # warning about plain-TCP channels goes away by encrypting them where the kernel offers it.
+            "--ServerApp.log_level=ERROR", "--KernelManager.transport_encryption=auto"]
     if not open_browser:
         argv.append("--no-browser")
     if is_root:
