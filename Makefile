@@ -25,11 +25,12 @@ $(RUNTIME_STAMP): pyproject.toml constraints.txt | $(PY)
 	@touch $@
 
 # `make test` (and `make venv`) add the course tooling, the test tools and the site builder.
+# (The runtime is part of it, so its stamp is renewed too.)
 venv: $(TEST_STAMP)
-$(TEST_STAMP): $(RUNTIME_STAMP)
-	@echo "Installing the test, course and site extras into $(VENV) (pip log: $(LOG))"
+$(TEST_STAMP): pyproject.toml constraints.txt | $(PY)
+	@echo "Installing the course with its test, course and site extras into $(VENV) (pip log: $(LOG))"
 	@$(PIP) -e '.[test,site]' >$(LOG) 2>&1 || { cat $(LOG); exit 1; }
-	@touch $@
+	@touch $(RUNTIME_STAMP) $@
 
 # Serve workspace/ (your copy of the notebooks, made on the first run) on localhost:$(PORT).
 lab: runtime
