@@ -3,8 +3,9 @@ PYTHON ?= python3
 VENV   ?= .venv
 PORT   ?= 8888
 PY     := $(VENV)/bin/python
-# Quiet installs: pip's log goes to a file and is shown only if the install fails.
-PIP    := PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_ROOT_USER_ACTION=ignore $(PY) -m pip install -c constraints.txt
+# Quiet installs: pip's log goes to a file and is shown only if the install fails. No byte-compiling
+# of every installed file up front (Python compiles what it imports, once): a shorter first start.
+PIP    := PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_ROOT_USER_ACTION=ignore $(PY) -m pip install --no-compile -c constraints.txt
 LOG    := $(VENV)/install.log
 RUNTIME_STAMP := $(VENV)/.runtime-stamp
 TEST_STAMP    := $(VENV)/.test-stamp

@@ -49,7 +49,7 @@ def lab_command(workspace, port, token, open_browser, is_root=None):
             # The server's warnings are not the student's to act on ("notebook not trusted" for a fresh
             # copy, a websocket ping setting of the server itself): errors only. The kernels' own
             # warning about plain-TCP channels goes away by encrypting them where the kernel offers it.
-            "--ServerApp.log_level=ERROR", "--KernelManager.transport_encryption=auto"]
+            "--ServerApp.log_level=ERROR", "--LabApp.log_level=ERROR", "--KernelManager.transport_encryption=auto"]
     if not open_browser:
         argv.append("--no-browser")
     if is_root:
