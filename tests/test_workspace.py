@@ -4,6 +4,7 @@ Unit tests pin the sync rules and the Lab's command line; one browser test start
 `make lab` does, runs a notebook to the end in Chromium, saves it, and checks that only the
 student's copy changed.
 """
+import contextlib
 import hashlib
 import json
 import os
@@ -172,10 +173,14 @@ def test_run_all_and_save_in_the_lab_changes_only_the_students_copy(tmp_path):
             finally:
                 browser.close()
     finally:
-        os.killpg(server.pid, signal.SIGTERM)
-        server.wait(timeout=20)
+        server.send_signal(signal.SIGTERM)        # the server shuts its kernels down itself
+        try:
+            server.wait(timeout=20)
+        finally:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(server.pid, signal.SIGKILL)   # anything left of the session
         log.close()
     assert {p.name: _digest(p) for p in (ROOT / "notebooks").glob("*.ipynb")} == course
-    output = (tmp_path / "lab.log").read_text()
+    output = (tmp_path / "lab.log").read_text().split("received signal")[0]   # what a student saw while working
     assert "http://localhost:" in output and "Ctrl-C twice" in output
     assert "WARNING" not in output and "[W " not in output, output
