@@ -57,11 +57,7 @@ def test_the_wheel_holds_every_module_and_every_data_file(installed):
             assert f"maneuverlib/data/{path.relative_to(ROOT / 'data').as_posix()}" in names
 
 
-def test_installed_package_reads_its_own_data_and_runs_the_circle(installed):
-    _, site, _ = installed
-    where = run_installed(installed, "-c", "import maneuverlib.datafiles as d; print(d.data_path('vlcc.toml'))")
-    assert where.returncode == 0, where.stderr
-    assert Path(where.stdout.strip()).is_relative_to(site)
+def test_installed_package_runs_the_circle_from_another_folder(installed):
     out = run_installed(installed, "-m", "maneuverlib", "circle", "--json")
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["advance_m"] == pytest.approx(circle_test().metrics["advance_m"], rel=1e-9)
@@ -76,13 +72,16 @@ def test_a_notebook_runs_against_the_installed_package(installed):
         "assert maneuverlib.__file__.startswith(os.environ['PYTHONPATH']), maneuverlib.__file__"))
     nbformat.write(nb, notebook)
     script = ("import maneuverlib, sys; assert maneuverlib.__file__.startswith(sys.argv[2]), maneuverlib.__file__\n"
+              "from maneuverlib.datafiles import data_path; print(data_path('vlcc.toml'))\n"
               "from nbclient import NotebookClient; import nbformat\n"
               "nb = nbformat.read(sys.argv[1], as_version=4)\n"
               "NotebookClient(nb, timeout=120, kernel_name='python3').execute(cwd='.')\n"
               "print('ran', len(nb.cells))")
     out = run_installed(installed, "-c", script, str(notebook), str(site))
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-3000:]
-    assert out.stdout.startswith("ran")
+    data_file, ran = out.stdout.splitlines()[-2:]
+    assert Path(data_file).is_relative_to(site) and Path(data_file).is_file()   # the wheel's own copy
+    assert ran.startswith("ran")
 
 
 def test_course_tooling_outside_a_checkout_fails_with_one_clear_line(installed):
