@@ -69,5 +69,5 @@ lock:
 # Your workspace/ stays: it is your work.
 OLD_KERNEL := $(HOME)/.local/share/jupyter/kernels/maneuverlib
 clean:
-	rm -rf $(VENV) build artifacts
+	rm -rf $(VENV) build artifacts maneuverlib.egg-info .ruff_cache
 	@if grep -qs "$(CURDIR)/$(VENV)/" "$(OLD_KERNEL)/kernel.json"; then rm -rf "$(OLD_KERNEL)"; echo "removed $(OLD_KERNEL)"; fi
