@@ -1,56 +1,77 @@
 # The course's two everyday commands are `make lab` and `make test` (see README.md).
 PYTHON ?= python3
 VENV   ?= .venv
+PORT   ?= 8888
 PY     := $(VENV)/bin/python
-STAMP  := $(VENV)/.installed-stamp
-ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
+# Quiet installs: pip's log goes to a file and is shown only if the install fails. No byte-compiling
+# of every installed file up front (Python compiles what it imports, once): a shorter first start.
+PIP    := PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_ROOT_USER_ACTION=ignore $(PY) -m pip install --no-compile -c constraints.txt
+LOG    := $(VENV)/install.log
+RUNTIME_STAMP := $(VENV)/.runtime-stamp
+TEST_STAMP    := $(VENV)/.test-stamp
+# The test command of the README and of CI: files spread over 2 workers, each file on one worker
+# (nbval runs a notebook's cells in one kernel), and the slowest tests listed at the end.
+PYTEST_ARGS ?= -n 2 --dist loadfile --durations=15
 
-.PHONY: lab test venv lock bench student report demo clean
+.PHONY: lab test venv runtime lock bench student report site demo clean
 
-venv: $(STAMP)
-
-# The venv is rebuilt when the dependency list or the pinned versions change.
-$(STAMP): pyproject.toml constraints.txt
+$(PY):
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e '.[test]'
+
+# `make lab` needs only the runtime: the library, JupyterLab, ipywidgets.
+runtime: $(RUNTIME_STAMP)
+$(RUNTIME_STAMP): pyproject.toml constraints.txt | $(PY)
+	@echo "Installing the course into $(VENV) (runtime only; pip log: $(LOG))"
+	@$(PIP) -e . >$(LOG) 2>&1 || { cat $(LOG); exit 1; }
 	@touch $@
 
-lab: venv
-	$(PY) -m ipykernel install --user --name maneuverlib --display-name "Python (maneuverlib course)" >/dev/null
-	$(PY) -m jupyterlab --ServerApp.root_dir=notebooks $(ROOT_FLAG)
+# `make test` (and `make venv`) add the course tooling, the test tools, the site builder and Voila.
+# (The runtime is part of it, so its stamp is renewed too.)
+venv: $(TEST_STAMP)
+$(TEST_STAMP): pyproject.toml constraints.txt | $(PY)
+	@echo "Installing the course with its test, course and site extras into $(VENV) (pip log: $(LOG))"
+	@$(PIP) -e '.[test,site,demo]' >$(LOG) 2>&1 || { cat $(LOG); exit 1; }
+	@touch $(RUNTIME_STAMP) $@
+
+# Serve workspace/ (your copy of the notebooks, made on the first run) on localhost:$(PORT).
+lab: runtime
+	@$(PY) -m maneuverlib.course.lab --port $(PORT)
 
 test: venv
-	$(PY) -m pytest
+	$(PY) -m pytest $(PYTEST_ARGS)
 
 bench: venv
 	$(PY) benchmarks/bench.py
 
 # The class dashboard: the four explorers served by Voila (optional extra `demo`) on 127.0.0.1.
-DEMO_STAMP := $(VENV)/.demo-stamp
-$(DEMO_STAMP): $(STAMP)
-	$(PY) -m pip install --quiet -c constraints.txt -e '.[demo]'
-	@touch $@
-
-demo: $(DEMO_STAMP)
+demo: venv
 	$(PY) -m maneuverlib.teach.demo demo/dashboard.ipynb --port 8866
 
 student: venv
 	$(PY) -m maneuverlib student --out build/student --force
 
 report: venv
-	$(PY) -m maneuverlib report --out build/report
+	$(PY) -m maneuverlib report --out build/report --force
+
+# The course as a static website, executed, readable offline: build/site/html/index.html.
+site: venv
+	$(PY) -m maneuverlib.course.site --out build/site
 
 # Re-resolve the newest versions and write them to constraints.txt (then run `make test`).
 lock:
 	rm -rf build/lock-venv
 	$(PYTHON) -m venv build/lock-venv
 	build/lock-venv/bin/pip install --quiet --upgrade pip
-	build/lock-venv/bin/pip install --quiet -e '.[test]'
+	build/lock-venv/bin/pip install --quiet -e '.[test,site,demo]'
 	{ echo "# Exact versions CI and \`make lab\` install (pip install -c constraints.txt)."; \
 	  echo "# Refresh with \`make lock\` (see README, 'Keeping the course reproducible')."; \
 	  build/lock-venv/bin/pip freeze --exclude-editable | grep -v '^maneuverlib'; } > constraints.txt
 	rm -rf build/lock-venv
 
+# Removes what `make lab`/`make test` installed (the venv holds the kernel and the Lab settings) and
+# the builds; a course kernel that older versions registered in ~/.local for this venv goes too.
+# Your workspace/ stays: it is your work.
+OLD_KERNEL := $(HOME)/.local/share/jupyter/kernels/maneuverlib
 clean:
-	rm -rf $(VENV) build artifacts
+	rm -rf $(VENV) build artifacts maneuverlib.egg-info .ruff_cache
+	@if grep -qs "$(CURDIR)/$(VENV)/" "$(OLD_KERNEL)/kernel.json"; then rm -rf "$(OLD_KERNEL)"; echo "removed $(OLD_KERNEL)"; fi
