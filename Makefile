@@ -29,7 +29,7 @@ $(RUNTIME_STAMP): pyproject.toml constraints.txt | $(PY)
 # (The runtime is part of it, so its stamp is renewed too.)
 venv: $(TEST_STAMP)
 $(TEST_STAMP): pyproject.toml constraints.txt | $(PY)
-	@echo "Installing the course with its test, course and site extras into $(VENV) (pip log: $(LOG))"
+	@echo "Installing the course with its test, site and demo extras into $(VENV) (pip log: $(LOG))"
 	@$(PIP) -e '.[test,site,demo]' >$(LOG) 2>&1 || { cat $(LOG); exit 1; }
 	@touch $(RUNTIME_STAMP) $@
 

@@ -27,19 +27,19 @@ def median_time(func, repeats):
 
 
 def explorer_update_ms(repeats=7):
-    """Return the median time (ms) of one StabilityExplorer update including its PNG."""
+    """Return the median time (ms) of one StabilityExplorer update, PNG for the browser included."""
     from maneuverlib.teach.stability_explorer import StabilityExplorer
 
     with contextlib.redirect_stdout(io.StringIO()):
         explorer = StabilityExplorer()
     toggle = iter((1.1, 1.0) * (repeats + 1))
 
-    def once():
+    times = []
+    for _ in range(repeats):
         with contextlib.redirect_stdout(io.StringIO()):  # outside a kernel display() prints
-            explorer.controls["Nr_scale"].value = next(toggle)
-        explorer.figure.savefig(io.BytesIO(), format="png", dpi=80, bbox_inches="tight")
-
-    return median_time(once, repeats) * 1e3
+            explorer.controls["Nr_scale"].value = next(toggle)  # observe() runs the update and its PNG
+        times.append(explorer.last_update_s)
+    return statistics.median(times) * 1e3
 
 
 def run():

@@ -103,8 +103,11 @@ def _turn_failure(ship, speed_kn, rudder_deg, wanted, turned_deg, target_deg, el
     """Return the message of a turn that did not reach target_deg: the wrong side (with the neutral
     rudder) or too slow. ``wanted`` is -1 for port, +1 starboard; turned_deg is signed to that side."""
     side = _side(wanted)
-    if turned_deg < 0:
-        neutral = neutral_rudder(ship, speed_kn).rudder_deg
+    try:
+        neutral = neutral_rudder(ship, speed_kn).rudder_deg if turned_deg < 0 else None
+    except (RuntimeError, ValueError):  # e.g. a variant without rudder forces has no neutral rudder
+        neutral = None
+    if neutral is not None:
         bound = f"{'>' if wanted < 0 else '<'} {neutral:+.2f} deg"
         if (rudder_deg - neutral) * -wanted > 0:  # positive rudder turns to port (wanted = -1)
             return (f"with {rudder_deg:+g} deg rudder the ship turns to {_side(-wanted)}: it is "

@@ -23,33 +23,19 @@ from pathlib import Path
 from urllib.parse import urlparse
 
 import pytest
+from offline_browser import CHROMIUM
+from offline_browser import require_browser as _require_browser
 
 from maneuverlib import circle_test, knots_to_m_s, modified, straight_run, variants, zigzag_test
 from maneuverlib.ship import default_ship
 
 ROOT = Path(__file__).resolve().parent.parent
 ARTIFACTS = ROOT / "artifacts"
-CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
 TOKEN = "maneuverlib-browser-test"
 VIEWPORT = {"width": 1280, "height": 720}
 MOVES = 20
 
 pytestmark = pytest.mark.browser
-
-
-def _require_browser():
-    reason = None
-    if CHROMIUM is None:
-        reason = "Debian's Chromium (/usr/bin/chromium) is not installed: apt-get install chromium"
-    else:
-        try:
-            import playwright.sync_api  # noqa: F401
-        except ImportError:
-            reason = "Python Playwright is not installed (pip install -e '.[test]')"
-    if reason:
-        if os.environ.get("CI"):
-            pytest.fail(f"browser test cannot run on CI: {reason}")
-        pytest.skip(reason)
 
 
 def _free_port():

@@ -18,6 +18,10 @@ EXAMPLE_NAMES = {
     "RECORD.csv": "the placeholder of the `evaluate` command's record argument (cli.py, docs, m1)",
     "trial.csv": "an example record name in notebook m1's instructions",
     "big.csv": "the scratch record the records benchmark writes and deletes",
+    "06_circle_test.updated-2027-03-01.ipynb": "the example of an update offered beside a copy (README)",
+    "NAME.updated-YYYY-MM-DD.ipynb": "the pattern of an offered update (maneuverlib/course/workspace.py)",
+    "x.ipynb": "a scratch notebook a test writes into its own git repository",
+    "01_a.updated-2027-02-01-2.ipynb": "the name of a second update a workspace test expects",
     "missing.toml": "a ship file the bad-input tests name because it does not exist",
     "nbgrader_config.py": "the config file an instructor's nbgrader course folder holds (README, test_nbgrader)",
 }

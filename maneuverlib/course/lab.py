@@ -39,6 +39,11 @@ def has_display(environ=None, platform=None):
     return platform in ("darwin", "win32") or bool(environ.get("DISPLAY") or environ.get("WAYLAND_DISPLAY"))
 
 
+# An instructor's venv (the `instructor` or `test` extra) holds nbgrader, whose server extensions
+# look for a course folder at every start and warn: the students' Lab does not load them.
+NBGRADER_EXTENSIONS = ("formgrader", "validate_assignment", "assignment_list", "course_list")
+
+
 def lab_command(workspace, port, token, open_browser, is_root=None):
     """Return the argv that starts JupyterLab on the workspace at localhost:port with token."""
     is_root = (hasattr(os, "geteuid") and os.geteuid() == 0) if is_root is None else is_root
@@ -50,6 +55,8 @@ def lab_command(workspace, port, token, open_browser, is_root=None):
             # copy, a websocket ping setting of the server itself): errors only. The kernels' own
             # warning about plain-TCP channels goes away by encrypting them where the kernel offers it.
             "--ServerApp.log_level=ERROR", "--LabApp.log_level=ERROR", "--KernelManager.transport_encryption=auto"]
+    argv += [f"--ServerApp.jpserver_extensions=nbgrader.server_extensions.{name}=False"
+             for name in NBGRADER_EXTENSIONS]
     if not open_browser:
         argv.append("--no-browser")
     if is_root:

@@ -1,18 +1,18 @@
 """Notebook 08's instructor explorer: scale Nr or Nv and watch the spiral loop open and close.
 
-Each update solves the steady-turn curve (no time simulation: about 30 ms), so a slider moves the
-S-curve, its folds and the loop at once. ``draw_steady_curve`` is the shared drawing of the curve
-in the classic spiral diagram (yaw rate to port against rudder to port), used by the notebook too.
+Each update solves the steady-turn curve (no time simulation: 15-30 ms), so a slider moves the
+S-curve, its folds and the loop while it is dragged. The explorer is one of the explorers of
+:mod:`maneuverlib.teach.explorers` (persistent figure, reset / keep / clear kept, presentation
+mode, placeholder on error). ``draw_steady_curve`` is the shared drawing of the curve in the
+classic spiral diagram (yaw rate to port against rudder to port), used by the notebook's figures.
 """
-import html
-
-import ipywidgets as widgets
 import numpy as np
+from matplotlib.patches import Rectangle
 
 from ..course_stability import steady_turn_curve
 from ..linear import stability_index
-from ..ship import modified
-from .explorers import Explorer
+from ..ship import modified, ship_or_default
+from .explorers import Explorer, _checkbox, _KeptLines, _legend_above, _number, _slider
 
 PORT_LABEL_RUDDER = "rudder angle δ [deg] (+ = port)"
 PORT_LABEL_YAW = "yaw rate to port −r [deg/s]"
@@ -46,34 +46,42 @@ def draw_steady_curve(ax, curve, label="steady turns", color="C0", details=True)
     return lines
 
 
-def _slider(description, value, low, high, step):
-    """Return a slider that fires on release only (one curve per drag, not dozens)."""
-    return widgets.FloatSlider(value=value, min=low, max=high, step=step, description=description,
-                               continuous_update=False, style={"description_width": "150px"},
-                               layout=widgets.Layout(width="420px"), readout_format=".2f")
+def _scientific(value, decimals=2):
+    """Return a number in scientific notation with a true minus sign (mantissa and exponent)."""
+    return f"{value:.{decimals}e}".replace("-", "−")
 
 
-def _rows_html(rows, caption):
-    """Return an HTML table of (name, value) rows with a caption."""
-    body = "".join(f"<tr><td>{html.escape(str(k))}</td><td style='text-align:right'>{html.escape(str(v))}</td></tr>"
-                   for k, v in rows)
-    return f"<table class='explorer-table'><caption><b>{html.escape(caption)}</b></caption>{body}</table>"
+def loop_height_deg_s(curve):
+    """Return the loop height (deg/s): the two outer steady turns at zero rudder apart, 0 with only one."""
+    rates = curve.zero_rudder_deg_s
+    return float(max(rates) - min(rates)) if len(rates) >= 3 else 0.0
 
 
 class StabilityExplorer(Explorer):
-    """Scale the yaw damping Nr and the sway-yaw coupling Nv; draw the steady-turn curve and its loop."""
+    """Notebook 08: scale the yaw damping Nr and the sway-yaw coupling Nv, switch the single-screw
+    asymmetry off; draw the steady-turn curve r(delta), its folds, the loop and its width and height.
 
-    figsize = (7.5, 5.0)
+    The axes are fixed (the loop of every slider setting fits), so the loop is seen to grow and
+    shrink against one frame and an update never redraws the background.
+    """
 
-    def __init__(self, ship=None, speed_kn=15.0):
-        self.speed_kn = speed_kn
-        self._reference = None
-        controls = {
-            "Nr_scale": _slider("scale Nr [-]", 1.0, 0.5, 4.0, 0.1),
-            "Nv_scale": _slider("scale Nv [-]", 1.0, 0.2, 1.5, 0.05),
-            "single_screw": widgets.Checkbox(value=True, description="single-screw asymmetry"),
+    title = "Course stability: the steady-turn curve and the spiral loop"
+    size_px = (680, 470)
+    rudder_lim_deg = 15.0   # the widest loop of the sliders' range has its folds at -14.5 and 13.6 deg
+    yaw_lim_deg_s = 0.5     # and its zero-rudder turns at -0.47 and 0.46 deg/s
+
+    def __init__(self, ship=None, present=False, speed_kn=15.0):
+        # The unmodified ship, drawn under every variant for comparison (this also checks speed_kn).
+        self._reference = steady_turn_curve(ship_or_default(ship), speed_kn=speed_kn)
+        self.speed_kn = self._reference.speed_kn
+        super().__init__(ship, present)
+
+    def make_controls(self):
+        return {
+            "Nr_scale": _slider("scale Nr", 1.0, 0.5, 4.0, 0.1, "", ".2f"),
+            "Nv_scale": _slider("scale Nv", 1.0, 0.2, 1.5, 0.05, "", ".2f"),
+            "single_screw": _checkbox("single-screw asymmetry", True),
         }
-        super().__init__(ship, controls, "Course stability: the steady-turn curve and the spiral loop")
 
     def variant(self, Nr_scale, Nv_scale, single_screw):
         """Return the ship with the sliders' scalings applied."""
@@ -82,27 +90,87 @@ class StabilityExplorer(Explorer):
             scale["single_screw"] = 0.0
         return modified(self.ship, scale=scale)
 
-    def draw(self, figure, Nr_scale, Nv_scale, single_screw):
-        if self._reference is None:  # the unmodified ship, drawn in grey under every variant
-            self._reference = steady_turn_curve(self.ship, speed_kn=self.speed_kn)
+    def build(self, figure):
+        figure.subplots_adjust(left=0.13, right=0.98, bottom=0.12)
+        ax = self.ax = figure.add_subplot()
+        ref = self._reference.points
+        ax.plot(ref["rudder_deg"], -ref["r_deg_s"], color="k", ls=":", lw=1.5, label="default ship")
+        self.kept_curve = _KeptLines(ax, 1)
+        self.loop_span = ax.add_patch(Rectangle((0.0, 0.0), 0.0, 1.0, transform=ax.get_xaxis_transform(),
+                                                color="C1", alpha=0.15, lw=0, label="loop: two stable turns"))
+        self.stable_line, = ax.plot([], [], color="C0", lw=2.0, label="stable steady turns")
+        self.unstable_line, = ax.plot([], [], color="C0", ls="--", lw=1.3, label="unstable branch")
+        self.fold_marks, = ax.plot([], [], "o", color="C3", ms=7, label="folds")
+        self.height_arrow = ax.annotate("", xy=(0, 0), xytext=(0, 0),
+                                        arrowprops=dict(arrowstyle="<->", lw=1.5, color="C2"))
+        self.height_text = ax.text(0, 0, "", color="C2", ha="left", va="center")
+        ax.axhline(0, color="k", lw=0.6)
+        ax.axvline(0, color="k", lw=0.6)
+        ax.set(xlabel=PORT_LABEL_RUDDER, ylabel=PORT_LABEL_YAW, xlim=(-self.rudder_lim_deg, self.rudder_lim_deg),
+               ylim=(-self.yaw_lim_deg_s, self.yaw_lim_deg_s))
+        ax.grid(True, alpha=0.3)
+        _legend_above(figure, 3, 0.84)
+        self.animate(*self.kept_curve.lines, self.loop_span, self.stable_line, self.unstable_line,
+                     self.fold_marks, self.height_arrow, self.height_text)
+        self.scaled_axes = []   # fixed limits
+
+    def caption_for(self, values):
+        screw = "on" if values["single_screw"] else "off"
+        return (f"{self.speed_kn:g} kn: Nr × {values['Nr_scale']:.2f}, Nv × {values['Nv_scale']:.2f}, "
+                f"single screw {screw}")
+
+    def run(self, Nr_scale, Nv_scale, single_screw):
         ship = self.variant(Nr_scale, Nv_scale, single_screw)
-        curve = steady_turn_curve(ship, speed_kn=self.speed_kn)
-        ax = figure.subplots()
-        draw_steady_curve(ax, self._reference, label="default ship", color="0.6", details=False)
-        draw_steady_curve(ax, curve, label="variant", color="C0")
-        if len(curve.folds) == 2:
-            low, high = sorted(f.rudder_deg for f in curve.folds)
-            ax.axvspan(low, high, color="C1", alpha=0.15, label="loop: two steady turns")
-        ax.set_xlim(-12, 12)
-        ax.set_ylim(-0.35, 0.35)
-        ax.set_title(f"Steady turns at {self.speed_kn:g} kn: Nr × {Nr_scale:.2f}, Nv × {Nv_scale:.2f}")
-        ax.legend(loc="upper left", fontsize=9)
-        figure.subplots_adjust(left=0.12, right=0.97, bottom=0.11, top=0.93)  # fixed: tight_layout costs ~40 ms
-        c = stability_index(ship)
-        rows = [("stability index C", f"{c:.3e} ({'stable' if c > 0 else 'unstable'})"),
-                ("loop width [deg]", f"{curve.loop_width_deg:.2f}")]
-        for k, fold in enumerate(curve.folds, 1):
-            rows.append((f"fold {k}: rudder [deg], r [deg/s]", f"{fold.rudder_deg:.2f}, {fold.yaw_rate_deg_s:.3f}"))
-        rates = ", ".join(f"{r:.3f}" for r in curve.zero_rudder_deg_s)
-        rows.append(("steady r at zero rudder [deg/s]", rates or "none"))
-        return _rows_html(rows, "steady-turn curve")
+        return steady_turn_curve(ship, speed_kn=self.speed_kn), stability_index(ship)
+
+    @staticmethod
+    def _port_axes(curve):
+        """Return (rudder to port, yaw rate to port, stable) of the curve's points."""
+        p = curve.points
+        return p["rudder_deg"].to_numpy(), -p["r_deg_s"].to_numpy(), p["stable"].to_numpy(dtype=bool)
+
+    def kept_lines(self, result):
+        x, y, _ = self._port_axes(result[0])
+        return [(x, y)]
+
+    def show_kept(self, lines):
+        self.kept_curve.show(lines)
+
+    def show(self, result, values):
+        curve, c = result
+        x, y, stable = self._port_axes(curve)
+        # The dashed branch reaches one point into the solid ones on either side: no gaps.
+        near_unstable = ~stable
+        near_unstable[:-1] |= ~stable[1:]
+        near_unstable[1:] |= ~stable[:-1]
+        self.stable_line.set_data(x, np.where(stable, y, np.nan))
+        self.unstable_line.set_data(x, np.where(near_unstable, y, np.nan))
+        folds = curve.folds
+        self.fold_marks.set_data([f.rudder_deg for f in folds], [-f.yaw_rate_deg_s for f in folds])
+        width, height = curve.loop_width_deg, loop_height_deg_s(curve)
+        if len(folds) == 2:
+            low = min(f.rudder_deg for f in folds)
+            self.loop_span.set_x(low)
+            self.loop_span.set_width(width)
+        self.loop_span.set_visible(len(folds) == 2)
+        if height > 0:
+            top, bottom = -min(curve.zero_rudder_deg_s), -max(curve.zero_rudder_deg_s)
+            self.height_arrow.xy, self.height_arrow.xyann = (0.0, top), (0.0, bottom)
+            # Right of the arrow, below the upper branch: the unstable branch crosses zero rudder near r = 0.
+            self.height_text.set_position((0.4, 0.55 * top))
+            self.height_text.set_text(f"loop height\n{height:.3f} °/s")
+        self.height_arrow.set_visible(height > 0)
+        self.height_text.set_visible(height > 0)
+        rows = [("stability index C", f"{_scientific(c)} ({'stable' if c > 0 else 'unstable'})"),
+                ("loop width [deg]", _number(width, 2)),
+                ("loop height [deg/s]", _number(height, 3))]
+        # Always two fold rows, so that the table keeps its height while the loop closes.
+        for k in (1, 2):
+            fold = folds[k - 1] if k <= len(folds) else None
+            rows.append((f"fold {k}: δ [deg], r [deg/s]",
+                         "—" if fold is None else f"{_number(fold.rudder_deg, 2)}, {_number(fold.yaw_rate_deg_s, 3)}"))
+        rates = ", ".join(_number(round(r, 3) + 0.0, 3) for r in curve.zero_rudder_deg_s)  # no "−0.000"
+        rows.append(("r at zero rudder [deg/s]", rates or "none"))
+        note = ("<div><small>solid: steady turns a fixed rudder holds; dashed: unstable ones it cannot. "
+                "r &lt; 0 is a turn to port (positive rudder turns to port).</small></div>")
+        return rows, "<br>" + note
