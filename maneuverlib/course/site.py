@@ -46,7 +46,8 @@ def course_notebooks(folder=None):
 
 
 def _widget_outputs(model_id, state, seen=None):
-    """Return the static outputs inside a widget: its Output widgets' outputs and its HTML tables, in order."""
+    """Return the static outputs inside a widget: its Output widgets' outputs, its images and its HTML
+    tables, in order."""
     seen = set() if seen is None else seen
     if model_id in seen or model_id not in state:
         return []
@@ -55,6 +56,11 @@ def _widget_outputs(model_id, state, seen=None):
     name, values = model.get("model_name", ""), model.get("state", {})
     if name == "OutputModel":
         return [nbformat.from_dict(o) for o in values.get("outputs", []) if o.get("output_type") != "stream"]
+    if name == "ImageModel":  # the explorers draw into an Image: its PNG travels as a base64 buffer
+        data = next((b.get("data") for b in model.get("buffers", [])
+                     if b.get("path") == ["value"] and b.get("encoding") == "base64"), None)
+        fmt = values.get("format", "png")
+        return [nbformat.v4.new_output("display_data", {f"image/{fmt}": data})] if data else []
     if name == "HTMLModel" and "<table" in values.get("value", ""):
         return [nbformat.v4.new_output("display_data", {"text/html": values["value"]})]
     found = []
