@@ -32,14 +32,19 @@ def timings(func, repeats):
 
 
 def _max_relative_difference(a, b):
-    """Return the largest relative difference between the float metrics of two trials."""
+    """Return the largest relative difference between the float metrics of two trials.
+
+    The steadiness residuals (``*_change_pct``, a few hundredths of a percent that say how steady the
+    final turn was) are compared as fractions, i.e. their absolute difference / 100: relative to
+    themselves they are noise on a near-zero number, not a result.
+    """
     worst = 0.0
     for key, value in a.items():
         x, y = np.atleast_1d(value), np.atleast_1d(b[key])
         if x.dtype.kind == "f":
             finite = np.isfinite(y)
-            worst = max(worst, float(np.max(np.abs(x - y)[finite] / np.maximum(np.abs(y[finite]), 1e-12),
-                                            initial=0.0)))
+            scale = 100.0 if key.endswith("_change_pct") else np.maximum(np.abs(y[finite]), 1e-12)
+            worst = max(worst, float(np.max(np.abs(x - y)[finite] / scale, initial=0.0)))
     return worst
 
 

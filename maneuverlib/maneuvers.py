@@ -124,8 +124,7 @@ def _turn_failure(ship, speed_kn, rudder_deg, wanted, turned_deg, target_deg, el
 def _steadiness(trajectory, t_end, window_s):
     """Return (yaw-rate change, speed change) over [t_end - window_s, t_end], each as a fraction of
     its value at t_end: (max - min) / |final| of r and of U = sqrt(u^2 + v^2)."""
-    t = np.linspace(max(t_end - window_s, trajectory.pieces[0][0]), t_end, 201)
-    states = np.array([trajectory.state_at(x) for x in t])
+    _, states = trajectory.states_at(np.linspace(max(t_end - window_s, trajectory.pieces[0][0]), t_end, 201))
     r, speed = states[:, 2], np.hypot(states[:, 0], states[:, 1])
     r_change = np.ptp(r) / abs(r[-1]) if r[-1] != 0 else math.inf
     return float(r_change), float(np.ptp(speed) / speed[-1])

@@ -61,11 +61,10 @@ class Trajectory:
             total += quad(lambda s, f=speed: math.hypot(*f(s)[:2]), start, end, epsabs=1e-6, epsrel=1e-10)[0]
         return total
 
-    def frame(self, sample_s=1.0):
-        """Return the trajectory sampled every sample_s seconds (and at the end) as a DataFrame."""
-        t_start = self.pieces[0][0]
-        t = np.arange(t_start, self.t_end, sample_s)
-        t = np.append(t, self.t_end)
+    def states_at(self, t):
+        """Return (times, states): the states (rows) at the increasing times t (s) inside the run,
+        each piece of dense output evaluated once for all its times."""
+        t = np.asarray(t, dtype=float)
         states = np.empty((len(t), len(STATE_NAMES)))
         k = 0
         for start, end, sol in self.pieces:
@@ -75,7 +74,12 @@ class Trajectory:
             if n:
                 states[k:k + n] = sol(t[sel]).T
                 k += n
-        return to_frame(t[:k], states[:k])
+        return t[:k], states[:k]
+
+    def frame(self, sample_s=1.0):
+        """Return the trajectory sampled every sample_s seconds (and at the end) as a DataFrame."""
+        t = np.append(np.arange(self.pieces[0][0], self.t_end, sample_s), self.t_end)
+        return to_frame(*self.states_at(t))
 
 
 def to_frame(t, states):
