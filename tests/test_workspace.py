@@ -183,4 +183,4 @@ def test_run_all_and_save_in_the_lab_changes_only_the_students_copy(tmp_path):
     assert {p.name: _digest(p) for p in (ROOT / "notebooks").glob("*.ipynb")} == course
     output = (tmp_path / "lab.log").read_text().split("received signal")[0]   # what a student saw while working
     assert "http://localhost:" in output and "Ctrl-C twice" in output
-    assert "WARNING" not in output and "[W " not in output, output
+    assert "WARNING" not in output and "[W " not in output and "Warning" not in output, output

@@ -39,9 +39,12 @@ def has_display(environ=None, platform=None):
     return platform in ("darwin", "win32") or bool(environ.get("DISPLAY") or environ.get("WAYLAND_DISPLAY"))
 
 
-# An instructor's venv (the `instructor` or `test` extra) holds nbgrader, whose server extensions
-# look for a course folder at every start and warn: the students' Lab does not load them.
-NBGRADER_EXTENSIONS = ("formgrader", "validate_assignment", "assignment_list", "course_list")
+# An instructor's venv (the `instructor`, `demo` or `test` extras) also holds nbgrader, whose server
+# extensions look for a course folder at every start and warn, and Voila, whose server extension prints
+# a DeprecationWarning: the students' Lab loads neither (`make demo` runs Voila on its own).
+INSTRUCTOR_EXTENSIONS = tuple(f"nbgrader.server_extensions.{name}" for name in
+                              ("formgrader", "validate_assignment", "assignment_list", "course_list")) + (
+    "voila.server_extension",)
 
 
 def lab_command(workspace, port, token, open_browser, is_root=None):
@@ -55,8 +58,7 @@ def lab_command(workspace, port, token, open_browser, is_root=None):
             # copy, a websocket ping setting of the server itself): errors only. The kernels' own
             # warning about plain-TCP channels goes away by encrypting them where the kernel offers it.
             "--ServerApp.log_level=ERROR", "--LabApp.log_level=ERROR", "--KernelManager.transport_encryption=auto"]
-    argv += [f"--ServerApp.jpserver_extensions=nbgrader.server_extensions.{name}=False"
-             for name in NBGRADER_EXTENSIONS]
+    argv += [f"--ServerApp.jpserver_extensions={name}=False" for name in INSTRUCTOR_EXTENSIONS]
     if not open_browser:
         argv.append("--no-browser")
     if is_root:
