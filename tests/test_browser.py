@@ -178,14 +178,29 @@ def _assert_shows(text, expected):
         assert value in text, f"{value!r} not in the explorer's metrics:\n{text}"
 
 
-def _open_and_run_all(page, port, notebook):
-    page.goto(f"http://127.0.0.1:{port}/lab/tree/notebooks/{notebook}?token={TOKEN}", timeout=60_000)
-    page.locator(".jp-StatusBar-Widget", has_text="Idle").first.wait_for(timeout=60_000)
+def _run_all(page):
     page.get_by_role("menuitem", name="Run", exact=True).click()
     page.locator('li[data-command="runmenu:run-all"]').click()
+
+
+def _open_and_run_all(page, port, notebook):
+    # `reset`: a fresh Lab layout, so the earlier tests' notebooks are not restored beside this one and
+    # "Run All" can only mean this notebook.
+    page.goto(f"http://127.0.0.1:{port}/lab/tree/notebooks/{notebook}?token={TOKEN}&reset", timeout=60_000)
+    page.locator(".jp-NotebookPanel .jp-Cell").first.wait_for(timeout=60_000)
+    page.locator(".jp-StatusBar-Widget", has_text="Idle").first.wait_for(timeout=60_000)
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
     explorer = page.locator(".maneuver-explorer").first
     # Lab renders cells out of view lazily: wait for the explorer to exist, then bring it into view.
-    explorer.locator(".explorer-metrics table").wait_for(state="attached", timeout=120_000)
+    # A click that lands while the Lab is still settling can be lost: ask once more before giving up.
+    for attempt in range(2):
+        _run_all(page)
+        try:
+            explorer.locator(".explorer-metrics table").wait_for(state="attached", timeout=90_000)
+            break
+        except PlaywrightTimeout:
+            if attempt:
+                raise
     page.locator(".jp-StatusBar-Widget", has_text="Idle").first.wait_for(timeout=120_000)
     if page.locator("#jp-left-stack").is_visible():   # an instructor closes the file browser
         page.keyboard.press("Control+b")
