@@ -239,42 +239,37 @@ def _model_sample_s(scale):
     return math.sqrt(scale) / MODEL_RATE_HZ
 
 
+def _model_record(trial, execute_s, heading0_deg, seed, noise, maneuver):
+    """Return (record, header, true metrics at model scale) of a full-scale trial executed at
+    execute_s, given a helm-corrected approach of 200 s, Froude-scaled to the 3.5 m model at 10 Hz."""
+    scale = model_scale()
+    root = math.sqrt(scale)
+    dt = _model_sample_s(scale)
+    series = _froude(_with_realistic_approach(trial.series, execute_s, 200.0, np.random.default_rng(seed), dt),
+                     scale)
+    record = _noisy(series, heading0_deg, seed, **noise)
+    header = REALISTIC_HEADER.format(
+        what=f"{maneuver} of a {MODEL_L_M} m model of the VLCC (Froude scale 1:{scale:.2f}) at "
+             f"{15 / root:.2f} kn, rudder executed at t = {200 / root:.4f} s after helm corrections; approach "
+             f"heading {heading0_deg:g} deg; tank coordinates north/east in metres, 10 Hz.",
+        imperfections=_imperfections(**noise))
+    return record, header, {**_scaled_truth(trial.metrics, scale), "execute_s": 200.0 / root}
+
+
 def model_circle_record(seed=6):
     """Return (record, header, true metrics at model scale) of the 35 deg port circle of the VLCC's
     3.5 m model: Froude-scaled, 10 Hz, helm corrections before the execute, local metres."""
-    scale = model_scale()
-    dt = _model_sample_s(scale)
-    root = math.sqrt(scale)
-    trial = circle_test(rudder_deg=35, execute_s=60, duration_s=900, sample_s=dt)
-    series = _froude(_with_realistic_approach(trial.series, 60.0, 200.0, np.random.default_rng(seed), dt),
-                     scale)
+    trial = circle_test(rudder_deg=35, execute_s=60, duration_s=900, sample_s=_model_sample_s(model_scale()))
     noise = dict(gnss=0.005, hdg=0.3, rudder_sigma=0.2, offset=0.3, dropout=(40, 0.3))
-    record = _noisy(series, 10.0, seed, **noise)
-    header = REALISTIC_HEADER.format(
-        what=f"35 deg port turning circle of a {MODEL_L_M} m model of the VLCC (Froude scale 1:{scale:.2f}) at "
-             f"{15 / root:.2f} kn, rudder executed at t = {200 / root:.4f} s after helm corrections; approach "
-             "heading 10 deg; tank coordinates north/east in metres, 10 Hz.",
-        imperfections=_imperfections(**noise))
-    return record, header, {**_scaled_truth(trial.metrics, scale), "execute_s": 200.0 / root}
+    return _model_record(trial, 60.0, 10.0, seed, noise, "35 deg port turning circle")
 
 
 def model_zigzag_record(seed=7):
     """Return (record, header, true metrics at model scale) of the 10/10 zig-zag of the VLCC's
     3.5 m model: Froude-scaled, 10 Hz, helm corrections before the execute, local metres."""
-    scale = model_scale()
-    dt = _model_sample_s(scale)
-    root = math.sqrt(scale)
-    trial = zigzag_test(rudder_deg=10, heading_deg=10, reversals=4, sample_s=dt)
-    series = _froude(_with_realistic_approach(trial.series, 0.0, 200.0, np.random.default_rng(seed), dt),
-                     scale)
+    trial = zigzag_test(rudder_deg=10, heading_deg=10, reversals=4, sample_s=_model_sample_s(model_scale()))
     noise = dict(gnss=0.005, hdg=0.3, rudder_sigma=0.2, offset=-0.3, dropout=(60, 0.3))
-    record = _noisy(series, 300.0, seed, **noise)
-    header = REALISTIC_HEADER.format(
-        what=f"10/10 zig-zag (first rudder to port) of a {MODEL_L_M} m model of the VLCC (Froude scale "
-             f"1:{scale:.2f}) at {15 / root:.2f} kn, rudder executed at t = {200 / root:.4f} s after helm "
-             "corrections; approach heading 300 deg; tank coordinates north/east in metres, 10 Hz.",
-        imperfections=_imperfections(**noise))
-    return record, header, {**_scaled_truth(trial.metrics, scale), "execute_s": 200.0 / root}
+    return _model_record(trial, 0.0, 300.0, seed, noise, "10/10 zig-zag (first rudder to port)")
 
 
 # name of the shipped file -> the function that makes it
