@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from maneuverlib import records
-from maneuverlib.course import synthetic
+from maneuverlib.records import synthetic
 
 ROWS = 1_000_000
 

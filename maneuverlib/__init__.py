@@ -9,11 +9,9 @@ edition, report, synthetic records).
 """
 from .abs_model import ModelValidityError, accelerations, hull_forces, hull_forces_prime, prepare
 from .balls import drop, throw
-from .course_stability import pullout_test, reverse_spiral_test, spiral_test, steady_turn_curve
 from .criteria import imo_criteria, judge
 from .datafiles import data_path
 from .maneuvers import (
-                        TrialResult,
                         circle_test,
                         crash_stop_test,
                         initial_turning_test,
@@ -21,7 +19,10 @@ from .maneuvers import (
                         straight_run,
                         zigzag_test,
 )
+from .results import TrialResult
 from .ship import default_ship, load_ship, modified
+from .stability_trials import pullout_test, reverse_spiral_test, spiral_test
+from .steady_turn import steady_turn_curve
 from .units import DEFAULT_RUDDER_RATE_DEG_S, KNOT_M_S, MAX_RUDDER_DEG, knots_to_m_s, m_s_to_knots
 
 __all__ = [

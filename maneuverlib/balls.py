@@ -165,7 +165,7 @@ def _air(air, default):
     if air is None:
         return default
     if not isinstance(air, Air):
-        raise validate.InputError(f"air must be an Air (see load_ball_cases) or None, got {validate._shown(air)}")
+        raise validate.InputError(f"air must be an Air (see load_ball_cases) or None, got {validate.shown(air)}")
     validate.in_range("air density_kg_m3", air.density_kg_m3, 0.0, 100.0, "kg/m^3")
     validate.positive("air kinematic_viscosity_m2_s", air.kinematic_viscosity_m2_s)
     validate.in_range("air g_m_s2", air.g_m_s2, 0.1, 100.0, "m/s^2")
@@ -206,7 +206,7 @@ def drop(mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None, ai
                                   f"got {height_m!r}")
     if cd_of_reynolds is not None and not callable(cd_of_reynolds):
         raise validate.InputError(f"cd_of_reynolds must be a function of the Reynolds number or None, "
-                                  f"got {validate._shown(cd_of_reynolds)}")
+                                  f"got {validate.shown(cd_of_reynolds)}")
     rho = air.density_kg_m3
     g, nu, area = air.g_m_s2, air.kinematic_viscosity_m2_s, math.pi * d**2 / 4
 

@@ -130,7 +130,7 @@ def _json_safe(values):
 
 
 def cmd_spiral(args):
-    from .course_stability import DEFAULT_SPIRAL_STEPS_DEG, spiral_test
+    from .stability_trials import DEFAULT_SPIRAL_STEPS_DEG, spiral_test
     steps = args.rudder_steps_deg or DEFAULT_SPIRAL_STEPS_DEG
     result = spiral_test(_ship(args), speed_kn=args.speed_kn, rudder_steps_deg=steps, rate_deg_s=_rate(args))
     values = {**result.metrics, "hold_s": result.points["hold_s"].tolist(), "leg": result.points["leg"].tolist()}
@@ -141,14 +141,14 @@ def cmd_spiral(args):
 
 
 def cmd_reverse_spiral(args):
-    from .course_stability import DEFAULT_REVERSE_RATES_DEG_S, reverse_spiral_test
+    from .stability_trials import DEFAULT_REVERSE_RATES_DEG_S, reverse_spiral_test
     rates = args.yaw_rates_deg_s or DEFAULT_REVERSE_RATES_DEG_S
     result = reverse_spiral_test(_ship(args), speed_kn=args.speed_kn, yaw_rates_deg_s=rates, rate_deg_s=_rate(args))
     _print(_json_safe(result.metrics), args.json, "Reverse (Bech) spiral: mean rudder at each yaw rate")
 
 
 def cmd_pullout(args):
-    from .course_stability import pullout_test
+    from .stability_trials import pullout_test
     result = pullout_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg, rate_deg_s=_rate(args))
     _print(_json_safe(result.metrics), args.json, f"Pull-out from +-{abs(args.rudder_deg):g} deg turns")
 

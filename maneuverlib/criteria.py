@@ -52,7 +52,7 @@ def judge(L_m, speed_m_s, circle=None, initial_turning=None, zigzag_10=None, zig
     for label, metrics in (("circle", circle), ("initial_turning", initial_turning), ("zigzag_10", zigzag_10),
                            ("zigzag_20", zigzag_20), ("crash_stop", crash_stop)):
         if metrics is not None and not isinstance(metrics, dict):
-            raise validate.InputError(f"{label} must be a trial's metrics dict or None, got {validate._shown(metrics)}")
+            raise validate.InputError(f"{label} must be a trial's metrics dict or None, got {validate.shown(metrics)}")
     found = []
     if circle is not None:
         found.append(Criterion("turning: advance", circle["advance_m"] / L_m, 4.5, "L",

@@ -47,7 +47,7 @@ def stability_index_prime(derivatives, m_prime):
     """Return C = Yv Nr - Nv (Yr - m') from the derivatives and the prime mass."""
     if not isinstance(derivatives, Derivatives):
         raise validate.InputError(f"derivatives must be a Derivatives (ship.derivatives), got "
-                                  f"{validate._shown(derivatives)}")
+                                  f"{validate.shown(derivatives)}")
     m_prime = validate.positive("m_prime", m_prime)
     d = derivatives
     return d.Yv * d.Nr - d.Nv * (d.Yr - m_prime)

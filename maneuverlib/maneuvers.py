@@ -6,15 +6,15 @@ Rudder sign convention: positive ``rudder_deg`` turns the ship to port (docs/mod
 """
 import functools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 from scipy.optimize import fsolve
 
 from . import validate
 from .abs_model import accelerations, prepare
 from .geometry import overshoot_angles, turning_geometry
+from .results import TrialResult, mark_at
 from .rudder import SteeringGear
 from .ship import ship_or_default
 from .simulate import ATOL, RTOL, U_MIN_M_S, Crossing, Phase, Trajectory, run_phase
@@ -37,56 +37,7 @@ STEADY_WINDOW_LV = 5.0
 STEADY_TOLERANCE = 1e-3
 
 
-@dataclass(frozen=True)
-class Mark:
-    """A named instant of a trial, for plots: time (s), position (m) and heading (deg)."""
-
-    t_s: float
-    x0_m: float
-    y0_m: float
-    heading_deg: float
-
-
-class _BuiltOnFirstRead:
-    """A dataclass field that also accepts a zero-argument function: the first read calls it and
-    keeps what it returns. ``TrialResult.series`` is one: a trial's metrics need no DataFrame, and
-    building the frame took about a quarter of a turning circle's time."""
-
-    def __set_name__(self, owner, name):
-        self._slot = f"_{name}_value"
-
-    def __get__(self, obj, owner=None):
-        if obj is None:
-            raise AttributeError("no default")  # tells dataclasses that the field is required
-        value = obj.__dict__[self._slot]
-        if callable(value) and not isinstance(value, pd.DataFrame):
-            value = value()
-            obj.__dict__[self._slot] = value
-        return value
-
-    def __set__(self, obj, value):
-        obj.__dict__[self._slot] = value
-
-
-@dataclass(frozen=True)
-class TrialResult:
-    """A simulated trial: its kind, settings, time series, metrics (numbers only) and marks.
-
-    ``series`` is a DataFrame; a trial passes a function that builds it, and the frame is built
-    the first time it is read (then kept). ``turn_side`` is "port" or "starboard": the side of the
-    turn (circle, initial turning) or of the first rudder (zig-zag); empty where it does not apply.
-    """
-
-    kind: str
-    settings: dict
-    series: pd.DataFrame = _BuiltOnFirstRead()
-    metrics: dict
-    marks: dict = field(default_factory=dict)  # name -> Mark
-    L_m: float = float("nan")
-    turn_side: str = ""
-
-
-def _setup(ship, speed_kn, rate_deg_s):
+def trial_setup(ship, speed_kn, rate_deg_s):
     """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs."""
     ship = ship_or_default(ship)
     speed = validate.speed_kn("speed_kn", speed_kn)
@@ -144,29 +95,29 @@ def _side(turn):
     return "port" if turn < 0 else "starboard"
 
 
-def _initial_state(u_c):
+def initial_state(u_c):
     """Return the state of a ship running straight ahead at u = u_c, rudder amidships."""
     return np.array([u_c, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
 
 
-def _mark(t, state):
-    """Return the Mark of a state at time t."""
-    return Mark(float(t), float(state[3]), float(state[4]), math.degrees(state[5]))
-
-
 def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, rate_deg_s=None,
-                 start=None, sample_s=1.0, rtol=RTOL, atol=ATOL):
+                 start=None, sample_s=1.0, rtol=RTOL, atol=ATOL, execute_s=0.0):
     """Return a TrialResult for a run from straight ahead at speed_kn with a fixed rudder.
 
-    ``rate_deg_s=None`` puts the rudder at ``rudder_deg`` from t = 0 (Exercise 4). ``start`` is an
-    optional initial (u, v, r) in m/s and rad/s; by default u = u_c, v = r = 0.
+    The rudder is amidships until ``execute_s`` (default 0), then goes to ``rudder_deg`` and stays;
+    ``rate_deg_s=None`` moves it there at once (Exercise 4). ``start`` is an optional initial
+    (u, v, r) in m/s and rad/s; by default u = u_c, v = r = 0. The mark ``execute`` is the state
+    at execute_s.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     command = gear.command_rad(rudder_deg)
     duration = validate.in_range("duration_s", duration_s, *validate.DURATION_RANGE_S, "s")
+    execute = validate.in_range("execute_s", execute_s, *validate.EXECUTE_RANGE_S, "s")
+    if execute > 0 and not execute < duration:
+        raise validate.InputError(f"execute_s must be less than duration_s = {duration:g} s, got {execute_s!r}")
     validate.sample_s("sample_s", sample_s, duration)
     rtol, atol = validate.tolerances(rtol, atol)
-    state0 = _initial_state(u_c)
+    state0 = initial_state(u_c)
     if start is not None:
         # A start far from the command speed leaves the model's range (u > 0): bounded near u_c.
         u, v, r = validate.vector("start", start, 3, ("u", "v", "r"))
@@ -174,15 +125,20 @@ def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, ra
                       validate.in_range("start v", v, -0.5 * u_c, 0.5 * u_c, "m/s"),
                       validate.in_range("start r", r, -u_c / ship.L_m, u_c / ship.L_m, "rad/s")]
     trajectory = Trajectory()
-    t, state, _ = run_phase(model, trajectory, 0.0, state0, Phase(duration, u_c, command, gear),
+    t, state = 0.0, state0
+    if execute > 0:
+        t, state, _ = run_phase(model, trajectory, t, state, Phase(execute, u_c, 0.0, gear), rtol=rtol, atol=atol)
+    marks = {"execute": mark_at(t, state)}
+    t, state, _ = run_phase(model, trajectory, t, state, Phase(duration, u_c, command, gear),
                             rtol=rtol, atol=atol)
     final = {
         "u_m_s": float(state[0]), "v_m_s": float(state[1]), "r_deg_s": math.degrees(state[2]),
         "heading_deg": math.degrees(state[5]), "x0_m": float(state[3]), "y0_m": float(state[4]),
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, duration_s=duration,
-                    rate_deg_s=rate_deg_s)
-    return TrialResult("straight", settings, functools.partial(trajectory.frame, sample_s), final, L_m=ship.L_m)
+                    rate_deg_s=rate_deg_s, execute_s=execute)
+    return TrialResult("straight", settings, functools.partial(trajectory.frame, sample_s), final, marks,
+                       L_m=ship.L_m)
 
 
 def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
@@ -204,7 +160,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     metrics ``steady_yaw_rate_change_pct`` and ``steady_speed_change_pct`` report the residual
     change over that last window.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     command, turn = _turning_command(gear, rudder_deg, "a turning circle")
     execute = validate.in_range("execute_s", execute_s, *validate.EXECUTE_RANGE_S, "s")
     l_over_v = _l_over_v(ship, u_c)
@@ -222,7 +178,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     rtol, atol = validate.tolerances(rtol, atol)
 
     trajectory = Trajectory()
-    state = _initial_state(u_c)
+    state = initial_state(u_c)
     t = 0.0
     if execute > 0:
         t, state, _ = run_phase(model, trajectory, 0.0, state, Phase(execute, u_c, 0.0, gear),
@@ -241,7 +197,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
         t, state, _ = run_phase(model, trajectory, t, state,
                                 Phase(min(t + window, t_end), u_c, command, gear), rtol=rtol, atol=atol)
         change = _steadiness(trajectory, t, window)
-    marks = {"execute": _mark(execute, trajectory.state_at(execute))}
+    marks = {"execute": mark_at(execute, trajectory.state_at(execute))}
     hits = {}
     for angle in (90, 180):
         hit = trajectory.first(f"turned_{angle}")
@@ -255,7 +211,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
             raise validate.InputError(_turn_failure(ship, speed_kn, rudder_deg, turn, turned, angle,
                                                     t - execute, l_over_v, "a turning circle"))
         hits[angle] = hit
-        marks[f"turned_{angle}"] = _mark(*hit)
+        marks[f"turned_{angle}"] = mark_at(*hit)
     (t90, s90), (t180, s180) = hits[90], hits[180]
     metrics = turning_geometry(x_e, y_e, psi_e, s90[3], s90[4], s180[3], s180[4], turn)
     metrics.update(time_to_90_s=t90 - execute, time_to_180_s=t180 - execute)
@@ -297,7 +253,7 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     ``initial_turning_time_s`` (execute to first reversal), ``time_to_check_yaw_s`` (list: reversal
     to the heading's extreme), ``period_s`` (first to third reversal), ``reversal_times_s``.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     command = gear.command_rad(rudder_deg)
     if command <= 0:
         raise validate.InputError(f"rudder_deg must be > 0 for a zig-zag (first_rudder gives the side), "
@@ -311,12 +267,12 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     rtol, atol = validate.tolerances(rtol, atol)
     l_over_v = _l_over_v(ship, u_c)
     trajectory = Trajectory()
-    state = _initial_state(u_c)
+    state = initial_state(u_c)
     t, psi0 = 0.0, 0.0
     side = -1.0  # positive rudder turns to port: the heading decreases first
     if first_rudder == "starboard":
         command, side = -command, 1.0
-    reversal_times, extremes, marks = [], [], {"execute": _mark(0.0, state)}
+    reversal_times, extremes, marks = [], [], {"execute": mark_at(0.0, state)}
     yaw_extreme = Crossing("yaw_extreme", lambda _t, y: y[2], 0)
     for k in range(reversals + 1):
         last = k == reversals
@@ -342,10 +298,10 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
             if hit is None:
                 raise RuntimeError("no heading extreme found between two reversals")
             extremes.append(hit)
-            marks[f"extreme_{k}"] = _mark(*hit)
+            marks[f"extreme_{k}"] = mark_at(*hit)
         if not last:
             reversal_times.append(t)
-            marks[f"reversal_{k + 1}"] = _mark(t, state)
+            marks[f"reversal_{k + 1}"] = mark_at(t, state)
             command, side = -command, -side
     overshoots = overshoot_angles([sh[5] for _, sh in extremes], psi0, check)
     check_times = [te - tr for (te, _), tr in zip(extremes, reversal_times)]
@@ -367,14 +323,14 @@ def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=
                          rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, rtol=RTOL, atol=ATOL):
     """Return a TrialResult with ``distance_m``: the track length from execute (t = 0) until the
     heading has changed heading_deg, and ``time_s`` to get there (IMO initial turning ability)."""
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     command, turn = _turning_command(gear, rudder_deg, "an initial turning test")
     change = validate.in_range("heading_deg", heading_deg, *validate.HEADING_RANGE_DEG, "deg")
     rtol, atol = validate.tolerances(rtol, atol)
     l_over_v = _l_over_v(ship, u_c)
     trajectory = Trajectory()
     stop = Crossing("turned", _heading_change(0.0, turn, change), 0)
-    t, state, stopped = run_phase(model, trajectory, 0.0, _initial_state(u_c),
+    t, state, stopped = run_phase(model, trajectory, 0.0, initial_state(u_c),
                                   Phase(INITIAL_TURNING_LIMIT_LV * l_over_v, u_c, command, gear, stop=stop),
                                   rtol=rtol, atol=atol)
     if not stopped:
@@ -384,7 +340,7 @@ def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=
     metrics = {"distance_m": trajectory.track_length_m(), "time_s": t}
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=change, rate_deg_s=rate_deg_s)
     return TrialResult("initial_turning", settings, functools.partial(trajectory.frame, 1.0), metrics,
-                       {"turned": _mark(t, state)}, L_m=ship.L_m, turn_side=_side(turn))
+                       {"turned": mark_at(t, state)}, L_m=ship.L_m, turn_side=_side(turn))
 
 
 @dataclass(frozen=True)
@@ -426,7 +382,7 @@ def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL
     ``track_reach_m`` (path length), ``head_reach_m`` (along the approach heading),
     ``lateral_deviation_m`` and ``time_to_stop_s``.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, None)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, None)
     astern = validate.in_range("astern_command_kn", astern_command_kn, -MAX_SPEED_KN, -MIN_SPEED_KN, "kn")
     rtol, atol = validate.tolerances(rtol, atol)
     # The limit follows the slower of the two speeds; near rest (u << |u_c|) the deceleration
@@ -436,7 +392,7 @@ def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL
     # Short steps: no stage of an integrator step may reach u <= 0 before the rest event fires.
     phase = Phase(CRASH_STOP_LIMIT_LV * _l_over_v(ship, min(u_c, astern_m_s)), -astern_m_s, 0.0, gear,
                   end_at_rest=True, max_step=CRASH_STOP_STEP * U_MIN_M_S * ship.L_m / astern_m_s**2)
-    t, state, stopped = run_phase(model, trajectory, 0.0, _initial_state(u_c), phase, rtol=rtol, atol=atol)
+    t, state, stopped = run_phase(model, trajectory, 0.0, initial_state(u_c), phase, rtol=rtol, atol=atol)
     if not stopped:
         raise validate.InputError(f"the ship did not stop within {t:.0f} s ({CRASH_STOP_LIMIT_LV:g} L/V); "
                                   f"use a stronger astern_command_kn (got {astern_command_kn!r} kn)")
@@ -444,4 +400,4 @@ def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL
                "lateral_deviation_m": float(state[4]), "time_to_stop_s": float(t)}
     settings = dict(speed_kn=speed_kn, astern_command_kn=astern)
     return TrialResult("crash_stop", settings, functools.partial(trajectory.frame, 1.0), metrics,
-                       {"stopped": _mark(t, state)}, L_m=ship.L_m)
+                       {"stopped": mark_at(t, state)}, L_m=ship.L_m)

@@ -138,7 +138,7 @@ def ship_or_default(ship, name="ship"):
         return default_ship()
     if not isinstance(ship, Ship):
         raise validate.InputError(f"{name} must be a Ship (from load_ship or modified) or None, "
-                                  f"got {type(ship).__name__} {validate._shown(ship)}")
+                                  f"got {type(ship).__name__} {validate.shown(ship)}")
     return ship
 
 
@@ -264,12 +264,12 @@ def modified(ship, scale=None, values=None, name=None):
         if mapping is None:
             continue
         if not isinstance(mapping, dict):
-            raise validate.InputError(f"{label} must be a dict of name -> number, got {validate._shown(mapping)}")
+            raise validate.InputError(f"{label} must be a dict of name -> number, got {validate.shown(mapping)}")
         for key, amount in mapping.items():
             if not isinstance(key, str) or (key not in DERIVATIVE_GROUPS and key not in DERIVATIVE_NAMES
                                             and key not in ("a", "b", "c") and key not in allowed_ship):
                 raise validate.InputError(f"{label}: unknown derivative, group or particular "
-                                          f"{validate._shown(key)}; known: {known}")
+                                          f"{validate.shown(key)}; known: {known}")
             amount = validate.finite(f"{label}['{key}']", amount)
             for field in expand(key):
                 if field in ("a", "b", "c"):

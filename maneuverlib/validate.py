@@ -25,7 +25,7 @@ class InputError(ValueError):
     """Bad input: the message names the parameter (or file), the value and the allowed range."""
 
 
-def _shown(value):
+def shown(value):
     """Return value as shown in a message: repr, cut to one short line."""
     text = repr(value)
     text = text.replace("\n", " ")
@@ -36,7 +36,7 @@ def finite(name, value):
     """Return value as a float, or raise InputError if it is not a finite number."""
     # A string such as "15" is refused, not converted: a number typed as text is a caller's mistake.
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-        raise InputError(f"{name} must be a finite number, got {_shown(value)}")
+        raise InputError(f"{name} must be a finite number, got {shown(value)}")
     return float(value)
 
 
@@ -44,7 +44,7 @@ def positive(name, value):
     """Return value as a float, or raise InputError unless it is finite and > 0."""
     number = finite(name, value)
     if number <= 0:
-        raise InputError(f"{name} must be > 0, got {_shown(value)}")
+        raise InputError(f"{name} must be > 0, got {shown(value)}")
     return number
 
 
@@ -53,10 +53,10 @@ def in_range(name, value, low, high, unit=""):
     suffix = f" {unit}" if unit else ""
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
         raise InputError(f"{name} must be a finite number between {low:g} and {high:g}{suffix}, "
-                         f"got {_shown(value)}")
+                         f"got {shown(value)}")
     number = float(value)
     if not low <= number <= high:
-        raise InputError(f"{name} must be between {low:g} and {high:g}{suffix}, got {_shown(value)}")
+        raise InputError(f"{name} must be between {low:g} and {high:g}{suffix}, got {shown(value)}")
     return number
 
 
@@ -66,7 +66,7 @@ def integer(name, value, low, high):
     if isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value) \
             and float(value) == int(value) and low <= value <= high:
         return int(value)
-    raise InputError(f"{name} must be a whole number from {low} to {high}, got {_shown(value)}")
+    raise InputError(f"{name} must be a whole number from {low} to {high}, got {shown(value)}")
 
 
 def speed_kn(name, value):
@@ -107,9 +107,9 @@ def vector(name, value, length, names=None, max_length=10_000):
         except TypeError:  # a 0-d array
             items = None
     if items is None:
-        raise InputError(f"{name} must be a sequence of {count}{labels}, got {_shown(value)}")
+        raise InputError(f"{name} must be a sequence of {count}{labels}, got {shown(value)}")
     if (len(items) != length) if length is not None else not 1 <= len(items) <= max_length:
-        raise InputError(f"{name} must hold {count}{labels}, got {len(items)}: {_shown(value)}")
+        raise InputError(f"{name} must hold {count}{labels}, got {len(items)}: {shown(value)}")
     label = names or [f"[{i}]" for i in range(len(items))]
     return tuple(finite(f"{name} {label[i]}" if names else f"{name}{label[i]}", x) for i, x in enumerate(items))
 
@@ -118,11 +118,11 @@ def boolean(name, value):
     """Return value if it is True or False, else raise InputError."""
     if isinstance(value, bool):
         return value
-    raise InputError(f"{name} must be True or False, got {_shown(value)}")
+    raise InputError(f"{name} must be True or False, got {shown(value)}")
 
 
 def text(name, value):
     """Return value if it is a non-empty string, else raise InputError."""
     if isinstance(value, str) and value.strip():
         return value
-    raise InputError(f"{name} must be a non-empty string, got {_shown(value)}")
+    raise InputError(f"{name} must be a non-empty string, got {shown(value)}")

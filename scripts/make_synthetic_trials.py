@@ -5,7 +5,7 @@
 Every record is seeded: running this again writes the same bytes (tests/test_records.py checks it).
 """
 from maneuverlib import data_path
-from maneuverlib.course.synthetic import SHIPPED, write
+from maneuverlib.records.synthetic import SHIPPED, write
 
 if __name__ == "__main__":
     folder = data_path("trials")

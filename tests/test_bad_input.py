@@ -3,18 +3,11 @@ file, its value and the allowed range, or as a correct result."""
 import math
 
 import pytest
+from helpers import ship_variant as _variant
 
 from maneuverlib import circle_test, cli, crash_stop_test, initial_turning_test, straight_run, zigzag_test
-from maneuverlib.ship import default_ship_path, load_ship, modified
+from maneuverlib.ship import load_ship, modified
 from maneuverlib.validate import InputError
-
-
-def _variant(tmp_path, old, new):
-    text = default_ship_path().read_text()
-    assert old in text
-    path = tmp_path / "variant.toml"
-    path.write_text(text.replace(old, new, 1))
-    return path
 
 
 def _one_line_error(call, pattern):

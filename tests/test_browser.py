@@ -12,7 +12,6 @@ import json
 import os
 import shutil
 import signal
-import socket
 import statistics
 import subprocess
 import sys
@@ -23,6 +22,7 @@ from pathlib import Path
 from urllib.parse import urlparse
 
 import pytest
+from helpers import free_port as _free_port
 from offline_browser import CHROMIUM
 from offline_browser import require_browser as _require_browser
 
@@ -36,12 +36,6 @@ VIEWPORT = {"width": 1280, "height": 720}
 MOVES = 20
 
 pytestmark = pytest.mark.browser
-
-
-def _free_port():
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
 
 
 def _wait_for_url(url, process, timeout_s=90):

@@ -1,9 +1,9 @@
 """Notebook 08's explorer without a browser: the loop opens and closes with the sliders, quickly,
 with the conventions of the other explorers (fixed-size PNG, reset, keep in grey, placeholder)."""
-import struct
 
 import matplotlib.pyplot as plt
 import numpy as np
+from helpers import png_size
 
 from maneuverlib import modified, steady_turn_curve
 from maneuverlib.linear import stability_index
@@ -15,11 +15,6 @@ from maneuverlib.teach.stability_explorer import StabilityExplorer, loop_height_
 
 SHIP = load_ship()
 CELL = "<td style='text-align:right'>"
-
-
-def png_size(data):
-    """Return (width, height) in px of PNG bytes."""
-    return struct.unpack(">II", data[16:24])
 
 
 def test_explorer_shows_the_default_loop_without_pyplot_figures():
@@ -141,7 +136,7 @@ def test_an_update_takes_well_under_half_a_second_and_keeps_the_background():
 
 
 def test_the_self_check_accepts_the_reference_and_names_a_mistake(capsys):
-    from maneuverlib.course_stability import is_steady
+    from maneuverlib.stability_trials import is_steady
     assert stability_check.is_steady_check(is_steady)
 
     def signed(t, r, w, tol):

@@ -1,27 +1,22 @@
 """The instructor explorers without a browser: numbers equal the library's, every slider value runs,
 errors replace the plot, the plot keeps its size, and reset / keep / presets do what they say."""
 import math
-import struct
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from helpers import png_size
 from matplotlib.lines import Line2D
 
 from maneuverlib import circle_test, neutral_rudder, straight_run, zigzag_test
 from maneuverlib.abs_model import prepare
-from maneuverlib.maneuvers import _initial_state
+from maneuverlib.maneuvers import initial_state
 from maneuverlib.rudder import SteeringGear
 from maneuverlib.simulate import Phase, Trajectory, run_phase
 from maneuverlib.teach import explorers as widgets
 from maneuverlib.units import knots_to_m_s
 
 ALL = [widgets.RunExplorer, widgets.CircleExplorer, widgets.ZigzagExplorer, widgets.VariantExplorer]
-
-
-def png_size(data):
-    """Return (width, height) in px of PNG bytes."""
-    return struct.unpack(">II", data[16:24])
 
 
 def slider_values(slider, sample=20, coarse=40):
@@ -194,10 +189,10 @@ def test_run_explorer_neutral_rudder_preset_and_library_numbers(explorers):
 
 def test_run_explorer_execute_time_continues_the_straight_run():
     ship = widgets.ship_or_default(None)
-    result = widgets.fixed_rudder_run(ship, rudder_deg=10.0, duration_s=800.0, execute_s=100.0, rate_deg_s=2.0)
+    result = straight_run(ship, rudder_deg=10.0, duration_s=800.0, execute_s=100.0, rate_deg_s=2.0)
     model, u_c, gear = prepare(ship), knots_to_m_s(15.0), SteeringGear(2.0)
     trajectory = Trajectory()
-    t, state, _ = run_phase(model, trajectory, 0.0, _initial_state(u_c), Phase(100.0, u_c, 0.0, gear))
+    t, state, _ = run_phase(model, trajectory, 0.0, initial_state(u_c), Phase(100.0, u_c, 0.0, gear))
     _, state, _ = run_phase(model, trajectory, t, state, Phase(800.0, u_c, math.radians(10.0), gear))
     m = result.metrics
     np.testing.assert_allclose([m["u_m_s"], m["v_m_s"], math.radians(m["r_deg_s"]), m["x0_m"], m["y0_m"],

@@ -4,8 +4,8 @@ import pandas as pd
 import pytest
 
 from maneuverlib import records
-from maneuverlib.course import synthetic
 from maneuverlib.datafiles import data_dir
+from maneuverlib.records import synthetic
 
 TRIALS = data_dir() / "trials"
 

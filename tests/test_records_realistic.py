@@ -9,9 +9,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from maneuverlib import default_ship, plots, records
-from maneuverlib.course import synthetic
 from maneuverlib.datafiles import data_dir
 from maneuverlib.linear import nomoto
+from maneuverlib.records import synthetic
 
 matplotlib.use("Agg")
 TRIALS = data_dir() / "trials"

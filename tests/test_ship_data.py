@@ -2,8 +2,9 @@
 import dataclasses
 
 import pytest
+from helpers import ship_variant as _variant
 
-from maneuverlib.ship import DERIVATIVE_NAMES, default_ship_path, load_ship, modified
+from maneuverlib.ship import DERIVATIVE_NAMES, load_ship, modified
 
 # The guide, Exercise 4 (from ABS Guide for Vessel Maneuverability, Appendix 1, sec. 3.1).
 GUIDE = {
@@ -36,14 +37,6 @@ def test_particulars_match_model_spec():
         assert getattr(ship, name) == value, name
     assert ship.L_m == pytest.approx(1147.86 * 0.3048, abs=0.005)
     assert ship.B_m == pytest.approx(191.31 * 0.3048, abs=0.005)
-
-
-def _variant(tmp_path, old, new):
-    path = tmp_path / "variant.toml"
-    text = default_ship_path().read_text()
-    assert old in text
-    path.write_text(text.replace(old, new, 1))
-    return path
 
 
 def test_missing_key_is_named_with_the_file(tmp_path):

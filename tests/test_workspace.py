@@ -9,7 +9,6 @@ import hashlib
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -18,6 +17,7 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from helpers import free_port as _free_port
 from offline_browser import CHROMIUM, require_browser
 
 from maneuverlib.course import lab
@@ -112,12 +112,6 @@ def test_dry_run_prints_the_url_the_tunnel_and_how_to_stop(tmp_path, capsys, mon
     out = capsys.readouterr().out
     assert "    http://localhost:8899/lab?token=t0ken\n" in out
     assert "ssh -L 8899:localhost:8899" in out and "Ctrl-C twice" in out and "--no-browser" in out
-
-
-def _free_port():
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
 
 
 def _digest(path):

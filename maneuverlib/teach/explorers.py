@@ -22,7 +22,6 @@ import time
 import ipywidgets as widgets
 import matplotlib
 import numpy as np
-import pandas as pd
 from IPython.display import display
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
@@ -30,7 +29,7 @@ from matplotlib.figure import Figure
 from PIL import Image
 
 from .. import criteria, variants
-from ..maneuvers import Mark, TrialResult, circle_test, neutral_rudder, straight_run, zigzag_test
+from ..maneuvers import circle_test, neutral_rudder, straight_run, zigzag_test
 from ..ship import DERIVATIVE_GROUPS, modified, ship_or_default
 from ..units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, knots_to_m_s
 
@@ -465,9 +464,9 @@ class RunExplorer(Explorer):
         self.scaled_axes = [self.ax_track, self.ax_rate]
 
     def run(self, rudder_deg, speed_kn, duration_s, execute_s, rate_deg_s, instant):
-        return fixed_rudder_run(self.ship, speed_kn=speed_kn, rudder_deg=rudder_deg, duration_s=duration_s,
-                                execute_s=execute_s, rate_deg_s=None if instant else rate_deg_s,
-                                sample_s=max(1.0, duration_s / 500))
+        return straight_run(self.ship, speed_kn=speed_kn, rudder_deg=rudder_deg, duration_s=duration_s,
+                            execute_s=execute_s, rate_deg_s=None if instant else rate_deg_s,
+                            sample_s=max(1.0, duration_s / 500))
 
     def kept_lines(self, result):
         s = result.series
@@ -488,53 +487,6 @@ class RunExplorer(Explorer):
         rows = [("yaw rate [deg/s]", _number(m["r_deg_s"], 3)), ("surge u [m/s]", _number(m["u_m_s"], 2)),
                 ("sway v [m/s]", _number(m["v_m_s"], 2)), ("heading [deg]", _number(m["heading_deg"], 0))]
         return rows, f"<div><small>after {values['duration_s']} s; heading + = starboard</small></div>"
-
-
-def fixed_rudder_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, execute_s=0.0, rate_deg_s=None,
-                     sample_s=1.0):
-    """Return a TrialResult of straight_run with the rudder executed at execute_s instead of t = 0.
-
-    Until execute_s the rudder is amidships; the run continues from that state (the model does not
-    depend on position or heading, so the second run is turned and moved onto the first's end).
-    """
-    ship = ship_or_default(ship)
-    if not execute_s > 0:
-        result = straight_run(ship, speed_kn=speed_kn, rudder_deg=rudder_deg, duration_s=duration_s,
-                              rate_deg_s=rate_deg_s, sample_s=sample_s)
-        execute = (0.0, 0.0, 0.0, 0.0)
-    else:
-        if not execute_s < duration_s:
-            raise ValueError(f"execute_s must be less than duration_s = {duration_s:g} s, got {execute_s!r}")
-        first = straight_run(ship, speed_kn=speed_kn, rudder_deg=0.0, duration_s=execute_s, sample_s=sample_s)
-        f = first.metrics
-        second = straight_run(ship, speed_kn=speed_kn, rudder_deg=rudder_deg, duration_s=duration_s - execute_s,
-                              rate_deg_s=rate_deg_s, start=(f["u_m_s"], f["v_m_s"], math.radians(f["r_deg_s"])),
-                              sample_s=sample_s)
-        execute = (execute_s, f["x0_m"], f["y0_m"], f["heading_deg"])
-        result = _joined(first, second, execute)
-    marks = {"execute": Mark(*execute)}
-    settings = dict(result.settings, duration_s=duration_s, execute_s=execute_s)
-    return TrialResult("straight", settings, lambda: result.series, result.metrics, marks, L_m=ship.L_m)
-
-
-def _joined(first, second, execute):
-    """Return the TrialResult of second continued from first's end (time, position and heading)."""
-    t_e, x_e, y_e, heading_e = execute
-    psi = math.radians(heading_e)
-    c, s = math.cos(psi), math.sin(psi)
-    m = second.metrics
-    metrics = dict(m, x0_m=x_e + m["x0_m"] * c - m["y0_m"] * s, y0_m=y_e + m["x0_m"] * s + m["y0_m"] * c,
-                   heading_deg=heading_e + m["heading_deg"])
-
-    def series():
-        a, b = first.series, second.series.copy()
-        x, y = b["x0_m"].to_numpy(), b["y0_m"].to_numpy()
-        b["x0_m"], b["y0_m"] = x_e + x * c - y * s, y_e + x * s + y * c
-        b["heading_deg"] = b["heading_deg"] + heading_e
-        b.index = b.index + t_e
-        return pd.concat([a.iloc[:-1], b])
-
-    return TrialResult("straight", dict(second.settings), series, metrics, L_m=first.L_m)
 
 
 class CircleExplorer(Explorer):

@@ -1,11 +1,11 @@
 """Self-check of notebook 08's exercise: the steadiness criterion of the spiral test.
 
 Built like the checks of :mod:`maneuverlib.teach.selfcheck` (and reusing its comparison): the
-reference is the library's own :func:`maneuverlib.course_stability.is_steady`.
+reference is the library's own :func:`maneuverlib.stability_trials.is_steady`.
 """
 import numpy as np
 
-from ..course_stability import is_steady
+from ..stability_trials import is_steady
 from .selfcheck import _compare
 
 

@@ -9,9 +9,9 @@ classic spiral diagram (yaw rate to port against rudder to port), used by the no
 import numpy as np
 from matplotlib.patches import Rectangle
 
-from ..course_stability import steady_turn_curve
 from ..linear import stability_index
 from ..ship import modified, ship_or_default
+from ..steady_turn import steady_turn_curve
 from .explorers import Explorer, _checkbox, _KeptLines, _legend_above, _number, _slider
 
 PORT_LABEL_RUDDER = "rudder angle δ [deg] (+ = port)"

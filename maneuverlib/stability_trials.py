@@ -1,9 +1,6 @@
-"""Course-stability trials (docs/model.md §11): the steady-turn curve, direct and reverse spiral, pull-out.
+"""Course-stability trials by simulation (docs/model.md §11): direct and reverse spiral, pull-out.
 
-A course-unstable ship has, over a range of small rudder angles, three steady turns for one rudder
-angle: a port turn, a starboard turn and, between them, an unstable one that no fixed rudder holds.
-The steady-turn curve ``r(delta)`` is then S-shaped; ``delta(r)`` stays single valued, which is why
-the curve is solved with the yaw rate as the parameter. The trials measure the same curve at sea:
+The trials measure the steady-turn curve (:mod:`maneuverlib.steady_turn`) as it is measured at sea:
 
 - the direct (Dieudonne) spiral steps the rudder and waits for a steady yaw rate; it follows the
   stable branches and jumps between them at the folds, drawing a hysteresis loop;
@@ -11,21 +8,20 @@ the curve is solved with the yaw rate as the parameter. The trials measure the s
   rudder; it also maps the unstable middle branch;
 - the pull-out puts the rudder amidships after a steady turn and follows the yaw rate to its limit.
 
-Sign convention as everywhere in the course: positive rudder turns to port, so ``r < 0``.
+Each returns a :class:`~maneuverlib.results.TrialResult` whose ``points`` is the table of measured
+points. Sign convention as everywhere in the course: positive rudder turns to port, so ``r < 0``.
 """
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import brentq, fsolve
 
 from . import validate
-from .abs_model import prepare
-from .maneuvers import Mark, TrialResult, _initial_state, _setup
-from .ship import ship_or_default
+from .maneuvers import initial_state, trial_setup
+from .results import TrialResult, mark_at
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
-from .units import DEFAULT_RUDDER_RATE_DEG_S, knots_to_m_s
+from .steady_turn import AUTO_LIMIT_DEG_S
+from .units import DEFAULT_RUDDER_RATE_DEG_S
 
 # The steadiness criterion of every trial here: the yaw rate is steady when it has changed by less
 # than STEADY_TOL_DEG_S over the last STEADY_WINDOW_S. The slowest mode of the VLCC's steady turns
@@ -46,242 +42,9 @@ DEFAULT_CONTROLLER_STEP_S = 10.0
 REVERSE_TOL_DEG_S = 0.002  # the yaw rate stays this close to its target over the window
 REVERSE_RUDDER_SETTLE_DEG = 0.01  # and the window's mean rudder moves less than this
 
-# Continuation of the steady-turn curve: the largest step in yaw rate between two solves.
-CURVE_STEP_DEG_S = 0.005
-AUTO_LIMIT_DEG_S = 2.0  # the automatic range never goes past this yaw rate
-
 DEFAULT_SPIRAL_STEPS_DEG = (10.0, 8.0, 6.0, 5.0, 4.5, 4.0, 3.5, 3.0, 2.5, 2.0, 1.5, 1.0, 0.5, 0.0, -0.5,
                             -1.0, -1.5, -2.0, -2.5, -3.0, -3.5, -4.0, -4.5, -5.0, -5.5, -6.0, -8.0, -10.0)
 DEFAULT_REVERSE_RATES_DEG_S = tuple(np.round(np.arange(-0.28, 0.2801, 0.04), 2))
-
-
-@dataclass(frozen=True)
-class Fold:
-    """A fold of the steady-turn curve, where d delta / d r = 0: yaw rate (deg/s) and rudder (deg)."""
-
-    yaw_rate_deg_s: float
-    rudder_deg: float
-
-
-@dataclass(frozen=True)
-class SteadyTurnCurve:
-    """The steady turns of a ship at one command speed.
-
-    ``points`` (one row per yaw rate, ascending): ``r_deg_s``, ``rudder_deg``, ``u_m_s``, ``v_m_s``,
-    ``speed_m_s``, ``drift_deg`` and ``stable`` (all eigenvalues of the 3x3 Jacobian of the surge,
-    sway and yaw equations at a fixed rudder have negative real parts). ``folds`` lists the
-    :class:`Fold` points in ascending yaw rate; ``zero_rudder_deg_s`` the yaw rates of the steady
-    turns with the rudder amidships (one for a stable ship, three for an unstable one).
-    """
-
-    points: pd.DataFrame
-    folds: tuple
-    zero_rudder_deg_s: tuple
-    speed_kn: float
-    ship: object = field(default=None, repr=False)
-    # ((r in rad/s, [u/u_c, v/u_c, delta]), ...): the dense continuation in ascending r
-    walk: tuple = field(default=(), repr=False)
-
-    def yaw_rates_at(self, rudder_deg):
-        """Return the yaw rates (deg/s, ascending) of every steady turn at rudder_deg on the curve."""
-        target = math.radians(validate.finite("rudder_deg", rudder_deg))
-        model, u_c = prepare(self.ship), knots_to_m_s(self.speed_kn)
-        return _rudder_crossings(model, u_c, self.walk, target)
-
-    @property
-    def loop_width_deg(self):
-        """Return the rudder range (deg) between the two folds, 0 when the curve has none."""
-        if len(self.folds) < 2:
-            return 0.0
-        rudders = [f.rudder_deg for f in self.folds]
-        return max(rudders) - min(rudders)
-
-
-def _scaled_residual(model, u_c, r):
-    """Return f(x) for x = [u/u_c, v/u_c, delta]: the accelerations made nondimensional by L/u_c^2."""
-    length = model.ship.L_m
-    scale = length / (u_c * u_c)
-    state = np.zeros(7)
-
-    def residual(x):
-        u = x[0] * u_c
-        if not u > 0:
-            return [1e3, 1e3, 1e3]  # outside the model: push the solver back
-        state[0], state[1], state[2], state[6] = u, x[1] * u_c, r, x[2]
-        du, dv, dr = model.rhs(0.0, state, u_c, 0.0)[:3]
-        return [du * scale, dv * scale, dr * length * scale]
-    return residual
-
-
-def _solve_steady(model, u_c, r, guess):
-    """Return [u/u_c, v/u_c, delta] of the steady turn at yaw rate r (rad/s), or None if none is found."""
-    solution, info, ok, _ = fsolve(_scaled_residual(model, u_c, r), guess, full_output=True, xtol=1e-13)
-    # The residual decides, not fsolve's flag: at full convergence it may report "no progress".
-    if np.max(np.abs(info["fvec"])) > 1e-10 or solution[0] <= 0:
-        return None
-    return solution
-
-
-def _is_stable(model, u_c, u, v, r, delta):
-    """Return True if the steady turn is stable at a fixed rudder (Jacobian eigenvalues, real part < 0)."""
-    base = np.array([u, v, r, 0.0, 0.0, 0.0, delta])
-    f0 = model.rhs(0.0, base, u_c, 0.0)[:3]
-    steps = (1e-6 * u_c, 1e-6 * u_c, 1e-6 * u_c / model.ship.L_m)
-    jac = np.empty((3, 3))
-    for k, h in enumerate(steps):
-        moved = base.copy()
-        moved[k] += h
-        jac[:, k] = (model.rhs(0.0, moved, u_c, 0.0)[:3] - f0) / h
-    return bool(np.max(np.linalg.eigvals(jac).real) < 0)
-
-
-def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
-    """Return {r: solution} along one side (side = -1 port, +1 starboard), stepping out from r = 0.
-
-    ``magnitudes`` are the sizes of the yaw rates wanted on this side (rad/s). With ``auto`` the
-    walk goes on, in CURVE_STEP_DEG_S steps, until the rudder passes its limit or no steady turn
-    exists any more; otherwise a wanted yaw rate without a steady turn raises ValueError.
-    """
-    far = math.radians(AUTO_LIMIT_DEG_S) if auto else max(magnitudes, default=0.0)
-    grid = np.union1d(np.arange(0.0, far + 1e-15, math.radians(CURVE_STEP_DEG_S)), magnitudes)
-    found, guess = {}, np.array([1.0, 0.0, 0.0])
-    for magnitude in grid:
-        r = side * float(magnitude)
-        solution = _solve_steady(model, u_c, r, guess)
-        if solution is None or abs(solution[2]) > max_rudder_rad:
-            if auto:
-                break
-            reach = math.degrees(side * grid[max(len(found) - 1, 0)])
-            raise ValueError(
-                f"yaw_rates_deg_s: no steady turn at r = {math.degrees(r):.4g} deg/s with the rudder "
-                f"within +-{math.degrees(max_rudder_rad):g} deg; the steady yaw rates of this ship "
-                f"reach about {reach:.3g} deg/s on this side")
-        found[r] = solution
-        guess = solution
-    return found
-
-
-def _fold_between(model, u_c, r_low, r_high, guess):
-    """Return the Fold where d delta / d r = 0 between two yaw rates (rad/s), by brentq on the slope."""
-    h = 1e-4 * math.radians(1.0)  # 1e-4 deg/s: small against the curvature, large against xtol
-
-    def slope(r):
-        ahead = _solve_steady(model, u_c, r + h, guess)
-        behind = _solve_steady(model, u_c, r - h, guess)
-        return (ahead[2] - behind[2]) / (2 * h)
-
-    r_fold = brentq(slope, r_low, r_high, xtol=1e-12)
-    solution = _solve_steady(model, u_c, r_fold, guess)
-    return Fold(math.degrees(r_fold), math.degrees(solution[2]))
-
-
-def _rudder_crossings(model, u_c, walk, target):
-    """Return the yaw rates (deg/s) where the walked curve passes delta = target (rad), by brentq."""
-    r = np.array([w[0] for w in walk])
-    gap = np.array([w[1][2] for w in walk]) - target
-    rates = []
-    for k in np.flatnonzero(gap[:-1] * gap[1:] <= 0):
-        if gap[k] == 0 and k > 0:
-            continue  # a walked point exactly on the target was counted with the previous interval
-        guess = walk[k][1]
-
-        def offset(rr, guess=guess):
-            return _solve_steady(model, u_c, rr, guess)[2] - target
-        rates.append(math.degrees(brentq(offset, r[k], r[k + 1], xtol=1e-12)) if gap[k + 1] != 0
-                     else math.degrees(r[k + 1]))
-    return tuple(rates)
-
-
-def steady_turn_curve(ship=None, speed_kn=15.0, yaw_rates_deg_s=None, max_rudder_deg=35.0):
-    """Return the SteadyTurnCurve: the steady turns solved from u_dot = v_dot = r_dot = 0.
-
-    At each yaw rate r the surge speed u, the sway speed v and the rudder angle delta that make all
-    three accelerations vanish are found by root finding, starting from the straight course and
-    stepping outward in r (at most 0.005 deg/s a step, each solve starting from the last), so that
-    the unstable middle branch is followed like the stable ones. ``yaw_rates_deg_s=None`` walks out
-    on both sides until the rudder passes ``max_rudder_deg`` or no steady turn exists. The folds
-    are located by brentq on the slope d delta / d r, and the zero-rudder turns by brentq on delta.
-    """
-    ship = ship_or_default(ship)
-    u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
-    max_rudder = math.radians(validate.in_range("max_rudder_deg", max_rudder_deg, 1.0, 90.0, "deg"))
-    model = prepare(ship)
-    auto = yaw_rates_deg_s is None
-    if auto:
-        targets = []
-    else:
-        asked = [validate.in_range("yaw_rates_deg_s", x, -AUTO_LIMIT_DEG_S, AUTO_LIMIT_DEG_S, "deg/s")
-                 for x in np.atleast_1d(yaw_rates_deg_s).tolist()]
-        names = {math.radians(x): x for x in asked}  # report the rates exactly as asked
-        targets = list(names)
-        if not targets:
-            raise ValueError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
-    solutions = {}
-    for side in (-1.0, 1.0):
-        wanted = [abs(t) for t in targets if t * side >= 0]
-        if auto or wanted:
-            solutions.update(_continue(model, u_c, side, wanted, max_rudder, auto))
-    # The dense walk serves the folds and the zero-rudder turns; the table keeps the asked-for rates.
-    walk = sorted(solutions)
-    r_walk = np.array(walk)
-    sol_walk = [solutions[r] for r in walk]
-    delta_walk = np.array([s[2] for s in sol_walk])
-    folds = []
-    slope = np.diff(delta_walk)
-    for k in np.flatnonzero(np.sign(slope[:-1]) * np.sign(slope[1:]) < 0):
-        folds.append(_fold_between(model, u_c, r_walk[k], r_walk[k + 2], sol_walk[k + 1]))
-    walk_pairs = tuple((r, solutions[r]) for r in walk)
-    zeros = _rudder_crossings(model, u_c, walk_pairs, 0.0)
-    keep = walk if auto else sorted(set(targets))
-    rows = []
-    for r in keep:
-        un, vn, delta = solutions[r]
-        u, v = un * u_c, vn * u_c
-        rows.append({"r_deg_s": math.degrees(r) if auto else names[r], "rudder_deg": math.degrees(delta),
-                     "u_m_s": u, "v_m_s": v, "speed_m_s": math.hypot(u, v),
-                     "drift_deg": math.degrees(math.atan2(-v, u)),
-                     "stable": _is_stable(model, u_c, u, v, r, delta)})
-    points = pd.DataFrame(rows)
-    return SteadyTurnCurve(points=points, folds=tuple(folds), zero_rudder_deg_s=zeros, speed_kn=float(speed_kn),
-                           ship=ship, walk=walk_pairs)
-
-
-# ---------------------------------------------------------------------------------------------
-# Trials by simulation
-
-
-@dataclass(frozen=True)
-class StabilityTrial:
-    """A course-stability trial: the TrialResult (kind, settings, series, metrics, marks) and its
-    measured points as a DataFrame (one row per rudder step, yaw-rate target or pull-out side)."""
-
-    trial: TrialResult
-    points: pd.DataFrame
-
-    @property
-    def kind(self):
-        """The trial's kind: "spiral", "reverse_spiral" or "pullout"."""
-        return self.trial.kind
-
-    @property
-    def settings(self):
-        """The trial's settings as a dict."""
-        return self.trial.settings
-
-    @property
-    def series(self):
-        """The time series (DataFrame, index t_s)."""
-        return self.trial.series
-
-    @property
-    def metrics(self):
-        """The metrics: named numbers and the point lists ``rudder_deg`` and ``yaw_rate_deg_s``."""
-        return self.trial.metrics
-
-    @property
-    def marks(self):
-        """Named instants (Mark) of the trial."""
-        return self.trial.marks
 
 
 def is_steady(t_s, r_deg_s, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S):
@@ -336,7 +99,7 @@ def _steady_row(leg, rudder_deg, state, held, steady):
 def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_DEG,
                 rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S,
                 max_hold_s=MAX_HOLD_S, sample_s=5.0, rtol=RTOL, atol=ATOL):
-    """Return a StabilityTrial of the direct (Dieudonne) spiral.
+    """Return a TrialResult of the direct (Dieudonne) spiral.
 
     From the straight course the rudder goes to the first of ``rudder_steps_deg`` (one extreme) and
     is held until the turn is steady; then it steps through the sequence to the other extreme
@@ -353,7 +116,7 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
     of the two legs' yaw rates at zero rudder (NaN if the sequence misses 0); ``total_time_s``;
     and the point lists ``rudder_deg``, ``yaw_rate_deg_s`` (both legs, in trial order).
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     steps = [float(x) for x in np.atleast_1d(rudder_steps_deg).tolist()]
     for x in steps:
@@ -365,7 +128,7 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
     first, back = ("down", "up") if diffs[0] < 0 else ("up", "down")
     sequence = [(first, x) for x in steps] + [(back, x) for x in steps[-2::-1]]
     trajectory = Trajectory()
-    t, state = 0.0, _initial_state(u_c)
+    t, state = 0.0, initial_state(u_c)
     rows, starts = [], []
     for leg, rudder in sequence:
         starts.append(t)
@@ -376,14 +139,13 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
     metrics, jump_rows = _loop_metrics(points)
     marks = {}
     for leg, row in jump_rows.items():
-        s = trajectory.state_at(starts[row])
-        marks[f"jump_{leg}"] = Mark(float(starts[row]), float(s[3]), float(s[4]), math.degrees(s[5]))
+        marks[f"jump_{leg}"] = mark_at(starts[row], trajectory.state_at(starts[row]))
     metrics.update(total_time_s=float(t), rudder_deg=points["rudder_deg"].tolist(),
                    yaw_rate_deg_s=points["r_deg_s"].tolist())
     settings = dict(speed_kn=speed_kn, rudder_steps_deg=list(steps), rate_deg_s=rate_deg_s, window_s=window,
                     tol_deg_s=tol_deg_s, max_hold_s=max_hold)
-    trial = TrialResult("spiral", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m)
-    return StabilityTrial(trial, points)
+    return TrialResult("spiral", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m,
+                       points=points)
 
 
 def _loop_metrics(points):
@@ -421,7 +183,7 @@ def _loop_metrics(points):
 def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S,
                  window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S, max_hold_s=MAX_HOLD_S, sample_s=5.0,
                  rtol=RTOL, atol=ATOL):
-    """Return a StabilityTrial of the pull-out test, to port (+rudder_deg) and to starboard.
+    """Return a TrialResult of the pull-out test, to port (+rudder_deg) and to starboard.
 
     On each side the ship turns steadily with the rudder at +-|rudder_deg| (held until steady, the
     criterion of spiral_test); then the rudder returns to zero and the yaw rate is followed until it
@@ -431,7 +193,7 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
     ``residual_yaw_rate_starboard_deg_s``, their difference ``residual_difference_deg_s`` (an
     estimate of the loop height), the steady rates before the return and the times the decay took.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     size = abs(validate.finite("rudder_deg", rudder_deg))
     if size == 0:
@@ -441,10 +203,10 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
     frames, rows, marks, metrics = [], [], {}, {}
     for side, rudder in (("port", size), ("starboard", -size)):
         approach = Trajectory()
-        t, state, held_turn, steady_turn = _hold_until_steady(model, approach, 0.0, _initial_state(u_c), u_c,
+        t, state, held_turn, steady_turn = _hold_until_steady(model, approach, 0.0, initial_state(u_c), u_c,
                                                               math.radians(rudder), gear, window, tol, max_hold,
                                                               rtol, atol)
-        marks[f"return_{side}"] = Mark(float(t), float(state[3]), float(state[4]), math.degrees(state[5]))
+        marks[f"return_{side}"] = mark_at(t, state)
         before = math.degrees(state[2])
         decay = Trajectory()
         t_end, state, held, steady = _hold_until_steady(model, decay, t, state, u_c, 0.0, gear, window, tol,
@@ -463,9 +225,8 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
                                             - metrics["residual_yaw_rate_port_deg_s"])
     settings = dict(speed_kn=speed_kn, rudder_deg=size, rate_deg_s=rate_deg_s, window_s=window,
                     tol_deg_s=tol_deg_s, max_hold_s=max_hold)
-    trial = TrialResult("pullout", settings, pd.concat(frames), metrics, marks, L_m=ship.L_m)
-    return StabilityTrial(trial, pd.DataFrame(rows))
-
+    return TrialResult("pullout", settings, pd.concat(frames), metrics, marks, L_m=ship.L_m,
+                       points=pd.DataFrame(rows))
 
 
 def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERSE_RATES_DEG_S,
@@ -473,7 +234,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
                         integral_time_s=DEFAULT_INTEGRAL_TIME_S, controller_step_s=DEFAULT_CONTROLLER_STEP_S,
                         window_s=STEADY_WINDOW_S, tol_deg_s=REVERSE_TOL_DEG_S, max_hold_s=MAX_HOLD_S, sample_s=5.0,
                         rtol=RTOL, atol=ATOL):
-    """Return a StabilityTrial of the reverse (Bech) spiral: the mean rudder that holds each yaw rate.
+    """Return a TrialResult of the reverse (Bech) spiral: the mean rudder that holds each yaw rate.
 
     A sampled PI controller on the yaw rate steers through the rate-limited gear: every
     ``controller_step_s`` it sets the command ``gain_s * (e + integral(e) / integral_time_s)`` with
@@ -485,7 +246,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
     are recorded. Metrics: the point lists ``rudder_deg``, ``yaw_rate_deg_s``, ``target_yaw_rate_deg_s``
     and ``total_time_s``.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     gain = validate.in_range("gain_s", gain_s, 1.0, 1e4, "s")
     integral_time = validate.in_range("integral_time_s", integral_time_s, 1.0, 1e4, "s")
@@ -497,7 +258,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
     limit = math.radians(gear.max_rudder_deg)
     per_window = max(int(round(window / dt)), 2)
     trajectory = Trajectory()
-    t, state, integral = 0.0, _initial_state(u_c), 0.0
+    t, state, integral = 0.0, initial_state(u_c), 0.0
     rows = []
     for target_deg in targets:
         target = math.radians(target_deg)
@@ -534,5 +295,5 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
                "target_yaw_rate_deg_s": points["target_r_deg_s"].tolist(), "total_time_s": float(t)}
     settings = dict(speed_kn=speed_kn, yaw_rates_deg_s=targets, rate_deg_s=rate_deg_s, gain_s=gain,
                     integral_time_s=integral_time, controller_step_s=dt, window_s=window, tol_deg_s=tol_deg_s)
-    trial = TrialResult("reverse_spiral", settings, trajectory.frame(sample_s), metrics, L_m=ship.L_m)
-    return StabilityTrial(trial, points)
+    return TrialResult("reverse_spiral", settings, trajectory.frame(sample_s), metrics, L_m=ship.L_m,
+                       points=points)

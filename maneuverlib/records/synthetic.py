@@ -11,8 +11,8 @@ import numpy as np
 import pandas as pd
 
 from ..maneuvers import circle_test, zigzag_test
-from ..records import to_lat_lon
 from ..units import m_s_to_knots
+from .geodesy import to_lat_lon
 
 HEADER = ("# SYNTHETIC trial record made by the course's simulator (maneuverlib.synthetic), not a "
           "measurement.\n# {what}\n# Imperfections added: GNSS noise sigma {gnss} m, heading noise "

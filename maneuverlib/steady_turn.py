@@ -1,0 +1,216 @@
+"""The steady-turn curve (docs/model.md §11): every steady turn of a ship at one speed, solved without time integration.
+
+A course-unstable ship has, over a range of small rudder angles, three steady turns for one rudder
+angle: a port turn, a starboard turn and, between them, an unstable one that no fixed rudder holds.
+The steady-turn curve ``r(delta)`` is then S-shaped; ``delta(r)`` stays single valued, which is why
+the curve is solved with the yaw rate as the parameter. :mod:`maneuverlib.stability_trials`
+measures the same curve by simulated trials.
+
+Sign convention as everywhere in the course: positive rudder turns to port, so ``r < 0``.
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq, fsolve
+
+from . import validate
+from .abs_model import prepare
+from .ship import ship_or_default
+from .units import knots_to_m_s
+
+# Continuation of the steady-turn curve: the largest step in yaw rate between two solves.
+CURVE_STEP_DEG_S = 0.005
+AUTO_LIMIT_DEG_S = 2.0  # the automatic range never goes past this yaw rate
+
+
+@dataclass(frozen=True)
+class Fold:
+    """A fold of the steady-turn curve, where d delta / d r = 0: yaw rate (deg/s) and rudder (deg)."""
+
+    yaw_rate_deg_s: float
+    rudder_deg: float
+
+
+@dataclass(frozen=True)
+class SteadyTurnCurve:
+    """The steady turns of a ship at one command speed.
+
+    ``points`` (one row per yaw rate, ascending): ``r_deg_s``, ``rudder_deg``, ``u_m_s``, ``v_m_s``,
+    ``speed_m_s``, ``drift_deg`` and ``stable`` (all eigenvalues of the 3x3 Jacobian of the surge,
+    sway and yaw equations at a fixed rudder have negative real parts). ``folds`` lists the
+    :class:`Fold` points in ascending yaw rate; ``zero_rudder_deg_s`` the yaw rates of the steady
+    turns with the rudder amidships (one for a stable ship, three for an unstable one).
+    """
+
+    points: pd.DataFrame
+    folds: tuple
+    zero_rudder_deg_s: tuple
+    speed_kn: float
+    ship: object = field(default=None, repr=False)
+    # ((r in rad/s, [u/u_c, v/u_c, delta]), ...): the dense continuation in ascending r
+    walk: tuple = field(default=(), repr=False)
+
+    def yaw_rates_at(self, rudder_deg):
+        """Return the yaw rates (deg/s, ascending) of every steady turn at rudder_deg on the curve."""
+        target = math.radians(validate.finite("rudder_deg", rudder_deg))
+        model, u_c = prepare(self.ship), knots_to_m_s(self.speed_kn)
+        return _rudder_crossings(model, u_c, self.walk, target)
+
+    @property
+    def loop_width_deg(self):
+        """Return the rudder range (deg) between the two folds, 0 when the curve has none."""
+        if len(self.folds) < 2:
+            return 0.0
+        rudders = [f.rudder_deg for f in self.folds]
+        return max(rudders) - min(rudders)
+
+
+def _scaled_residual(model, u_c, r):
+    """Return f(x) for x = [u/u_c, v/u_c, delta]: the accelerations made nondimensional by L/u_c^2."""
+    length = model.ship.L_m
+    scale = length / (u_c * u_c)
+    state = np.zeros(7)
+
+    def residual(x):
+        u = x[0] * u_c
+        if not u > 0:
+            return [1e3, 1e3, 1e3]  # outside the model: push the solver back
+        state[0], state[1], state[2], state[6] = u, x[1] * u_c, r, x[2]
+        du, dv, dr = model.rhs(0.0, state, u_c, 0.0)[:3]
+        return [du * scale, dv * scale, dr * length * scale]
+    return residual
+
+
+def _solve_steady(model, u_c, r, guess):
+    """Return [u/u_c, v/u_c, delta] of the steady turn at yaw rate r (rad/s), or None if none is found."""
+    solution, info, ok, _ = fsolve(_scaled_residual(model, u_c, r), guess, full_output=True, xtol=1e-13)
+    # The residual decides, not fsolve's flag: at full convergence it may report "no progress".
+    if np.max(np.abs(info["fvec"])) > 1e-10 or solution[0] <= 0:
+        return None
+    return solution
+
+
+def _is_stable(model, u_c, u, v, r, delta):
+    """Return True if the steady turn is stable at a fixed rudder (Jacobian eigenvalues, real part < 0)."""
+    base = np.array([u, v, r, 0.0, 0.0, 0.0, delta])
+    f0 = model.rhs(0.0, base, u_c, 0.0)[:3]
+    steps = (1e-6 * u_c, 1e-6 * u_c, 1e-6 * u_c / model.ship.L_m)
+    jac = np.empty((3, 3))
+    for k, h in enumerate(steps):
+        moved = base.copy()
+        moved[k] += h
+        jac[:, k] = (model.rhs(0.0, moved, u_c, 0.0)[:3] - f0) / h
+    return bool(np.max(np.linalg.eigvals(jac).real) < 0)
+
+
+def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
+    """Return {r: solution} along one side (side = -1 port, +1 starboard), stepping out from r = 0.
+
+    ``magnitudes`` are the sizes of the yaw rates wanted on this side (rad/s). With ``auto`` the
+    walk goes on, in CURVE_STEP_DEG_S steps, until the rudder passes its limit or no steady turn
+    exists any more; otherwise a wanted yaw rate without a steady turn raises ValueError.
+    """
+    far = math.radians(AUTO_LIMIT_DEG_S) if auto else max(magnitudes, default=0.0)
+    grid = np.union1d(np.arange(0.0, far + 1e-15, math.radians(CURVE_STEP_DEG_S)), magnitudes)
+    found, guess = {}, np.array([1.0, 0.0, 0.0])
+    for magnitude in grid:
+        r = side * float(magnitude)
+        solution = _solve_steady(model, u_c, r, guess)
+        if solution is None or abs(solution[2]) > max_rudder_rad:
+            if auto:
+                break
+            reach = math.degrees(side * grid[max(len(found) - 1, 0)])
+            raise ValueError(
+                f"yaw_rates_deg_s: no steady turn at r = {math.degrees(r):.4g} deg/s with the rudder "
+                f"within +-{math.degrees(max_rudder_rad):g} deg; the steady yaw rates of this ship "
+                f"reach about {reach:.3g} deg/s on this side")
+        found[r] = solution
+        guess = solution
+    return found
+
+
+def _fold_between(model, u_c, r_low, r_high, guess):
+    """Return the Fold where d delta / d r = 0 between two yaw rates (rad/s), by brentq on the slope."""
+    h = 1e-4 * math.radians(1.0)  # 1e-4 deg/s: small against the curvature, large against xtol
+
+    def slope(r):
+        ahead = _solve_steady(model, u_c, r + h, guess)
+        behind = _solve_steady(model, u_c, r - h, guess)
+        return (ahead[2] - behind[2]) / (2 * h)
+
+    r_fold = brentq(slope, r_low, r_high, xtol=1e-12)
+    solution = _solve_steady(model, u_c, r_fold, guess)
+    return Fold(math.degrees(r_fold), math.degrees(solution[2]))
+
+
+def _rudder_crossings(model, u_c, walk, target):
+    """Return the yaw rates (deg/s) where the walked curve passes delta = target (rad), by brentq."""
+    r = np.array([w[0] for w in walk])
+    gap = np.array([w[1][2] for w in walk]) - target
+    rates = []
+    for k in np.flatnonzero(gap[:-1] * gap[1:] <= 0):
+        if gap[k] == 0 and k > 0:
+            continue  # a walked point exactly on the target was counted with the previous interval
+        guess = walk[k][1]
+
+        def offset(rr, guess=guess):
+            return _solve_steady(model, u_c, rr, guess)[2] - target
+        rates.append(math.degrees(brentq(offset, r[k], r[k + 1], xtol=1e-12)) if gap[k + 1] != 0
+                     else math.degrees(r[k + 1]))
+    return tuple(rates)
+
+
+def steady_turn_curve(ship=None, speed_kn=15.0, yaw_rates_deg_s=None, max_rudder_deg=35.0):
+    """Return the SteadyTurnCurve: the steady turns solved from u_dot = v_dot = r_dot = 0.
+
+    At each yaw rate r the surge speed u, the sway speed v and the rudder angle delta that make all
+    three accelerations vanish are found by root finding, starting from the straight course and
+    stepping outward in r (at most 0.005 deg/s a step, each solve starting from the last), so that
+    the unstable middle branch is followed like the stable ones. ``yaw_rates_deg_s=None`` walks out
+    on both sides until the rudder passes ``max_rudder_deg`` or no steady turn exists. The folds
+    are located by brentq on the slope d delta / d r, and the zero-rudder turns by brentq on delta.
+    """
+    ship = ship_or_default(ship)
+    u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
+    max_rudder = math.radians(validate.in_range("max_rudder_deg", max_rudder_deg, 1.0, 90.0, "deg"))
+    model = prepare(ship)
+    auto = yaw_rates_deg_s is None
+    if auto:
+        targets = []
+    else:
+        asked = [validate.in_range("yaw_rates_deg_s", x, -AUTO_LIMIT_DEG_S, AUTO_LIMIT_DEG_S, "deg/s")
+                 for x in np.atleast_1d(yaw_rates_deg_s).tolist()]
+        names = {math.radians(x): x for x in asked}  # report the rates exactly as asked
+        targets = list(names)
+        if not targets:
+            raise ValueError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
+    solutions = {}
+    for side in (-1.0, 1.0):
+        wanted = [abs(t) for t in targets if t * side >= 0]
+        if auto or wanted:
+            solutions.update(_continue(model, u_c, side, wanted, max_rudder, auto))
+    # The dense walk serves the folds and the zero-rudder turns; the table keeps the asked-for rates.
+    walk = sorted(solutions)
+    r_walk = np.array(walk)
+    sol_walk = [solutions[r] for r in walk]
+    delta_walk = np.array([s[2] for s in sol_walk])
+    folds = []
+    slope = np.diff(delta_walk)
+    for k in np.flatnonzero(np.sign(slope[:-1]) * np.sign(slope[1:]) < 0):
+        folds.append(_fold_between(model, u_c, r_walk[k], r_walk[k + 2], sol_walk[k + 1]))
+    walk_pairs = tuple((r, solutions[r]) for r in walk)
+    zeros = _rudder_crossings(model, u_c, walk_pairs, 0.0)
+    keep = walk if auto else sorted(set(targets))
+    rows = []
+    for r in keep:
+        un, vn, delta = solutions[r]
+        u, v = un * u_c, vn * u_c
+        rows.append({"r_deg_s": math.degrees(r) if auto else names[r], "rudder_deg": math.degrees(delta),
+                     "u_m_s": u, "v_m_s": v, "speed_m_s": math.hypot(u, v),
+                     "drift_deg": math.degrees(math.atan2(-v, u)),
+                     "stable": _is_stable(model, u_c, u, v, r, delta)})
+    points = pd.DataFrame(rows)
+    return SteadyTurnCurve(points=points, folds=tuple(folds), zero_rudder_deg_s=zeros, speed_kn=float(speed_kn),
+                           ship=ship, walk=walk_pairs)
