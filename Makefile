@@ -18,11 +18,11 @@ PYTEST_ARGS ?= -n 2 --dist loadfile --durations=15
 $(PY):
 	$(PYTHON) -m venv $(VENV)
 
-# `make lab` needs only the runtime: the library, JupyterLab, ipywidgets.
+# `make lab` needs only the runtime: the library and its `lab` extra (JupyterLab, ipykernel, ipywidgets).
 runtime: $(RUNTIME_STAMP)
 $(RUNTIME_STAMP): pyproject.toml constraints.txt | $(PY)
-	@echo "Installing the course into $(VENV) (runtime only; pip log: $(LOG))"
-	@$(PIP) -e . >$(LOG) 2>&1 || { cat $(LOG); exit 1; }
+	@echo "Installing the course into $(VENV) (runtime and Lab only; pip log: $(LOG))"
+	@$(PIP) -e '.[lab]' >$(LOG) 2>&1 || { cat $(LOG); exit 1; }
 	@touch $@
 
 # `make test` (and `make venv`) add the course tooling, the test tools, the site builder and Voila.

@@ -11,11 +11,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .validate import InputError
+
 STATE_NAMES = ("u", "v", "r", "x0", "y0", "psi", "delta")
 
 
-class ModelValidityError(ValueError):
-    """Raised when a state leaves the model's range of validity (the model needs u > 0)."""
+class ModelValidityError(InputError):
+    """Raised when a state leaves the model's range of validity (the model needs u > 0): the input
+    (ship, speed, rudder) drove the ship out of it."""
 
 
 def coefficient_set(eta):

@@ -169,7 +169,8 @@ def cmd_student(args):
     if args.nbgrader:
         written = build_nbgrader_source(args.out, names=args.notebooks or None, force=args.force)
     elif args.notebooks:
-        raise ValueError("naming notebooks needs --nbgrader (the student edition holds every notebook with exercises)")
+        raise validate.InputError("naming notebooks needs --nbgrader (the student edition holds every notebook "
+                                  "with exercises)")
     else:
         written = build_student_edition(args.out, force=args.force)
     for path in written:
@@ -326,7 +327,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         args.func(args)
-    except (ValueError, KeyError, FileNotFoundError) as error:  # ModelValidityError is a ValueError
+    except (ValueError, KeyError, FileNotFoundError) as error:  # InputError (every refusal) is a ValueError
         message = error.args[0] if error.args else str(error)
         print(f"{parser.prog} {args.command}: error: {message}", file=sys.stderr)
         return 2

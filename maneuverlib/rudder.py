@@ -29,7 +29,7 @@ class SteeringGear:
         return math.inf if self.rate_deg_s is None else math.radians(self.rate_deg_s)
 
     def command_rad(self, rudder_deg, name="rudder_deg"):
-        """Return a rudder command in rad, or raise ValueError if |rudder_deg| exceeds the limit."""
+        """Return a rudder command in rad, or raise InputError if |rudder_deg| exceeds the limit."""
         limit = self.max_rudder_deg
         return math.radians(validate.in_range(name, rudder_deg, -limit, limit, "deg"))
 

@@ -123,7 +123,7 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
         gear.command_rad(x, "rudder_steps_deg")  # each step within the rudder's limits
     diffs = np.diff(steps)
     if len(steps) < 3 or not (np.all(diffs < 0) or np.all(diffs > 0)):
-        raise ValueError(f"rudder_steps_deg must be at least 3 angles in strictly falling or rising order "
+        raise validate.InputError(f"rudder_steps_deg must be at least 3 angles in strictly falling or rising order "
                          f"(from one extreme to the other), got {list(steps)}")
     first, back = ("down", "up") if diffs[0] < 0 else ("up", "down")
     sequence = [(first, x) for x in steps] + [(back, x) for x in steps[-2::-1]]
@@ -197,7 +197,7 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     size = abs(validate.finite("rudder_deg", rudder_deg))
     if size == 0:
-        raise ValueError("rudder_deg must not be 0 for a pull-out (the turn before the return), "
+        raise validate.InputError("rudder_deg must not be 0 for a pull-out (the turn before the return), "
                          f"at most {gear.max_rudder_deg:g} deg, got {rudder_deg!r}")
     gear.command_rad(size)
     frames, rows, marks, metrics = [], [], {}, {}
@@ -254,7 +254,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
     targets = [validate.in_range("yaw_rates_deg_s", x, -AUTO_LIMIT_DEG_S, AUTO_LIMIT_DEG_S, "deg/s")
                for x in np.atleast_1d(yaw_rates_deg_s).tolist()]
     if not targets:
-        raise ValueError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
+        raise validate.InputError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
     limit = math.radians(gear.max_rudder_deg)
     per_window = max(int(round(window / dt)), 2)
     trajectory = Trajectory()
@@ -282,7 +282,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
                     settled = True
                     break
                 if saturated == per_window and abs(rates[-1] - rates[0]) < tol:
-                    raise ValueError(
+                    raise validate.InputError(
                         f"yaw_rates_deg_s: the full rudder ({gear.max_rudder_deg:g} deg) holds only "
                         f"{math.degrees(rates[-1]):.3f} deg/s, not the target {target_deg:g} deg/s; "
                         f"choose yaw rates this ship can turn at")

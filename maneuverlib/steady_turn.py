@@ -110,7 +110,7 @@ def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
 
     ``magnitudes`` are the sizes of the yaw rates wanted on this side (rad/s). With ``auto`` the
     walk goes on, in CURVE_STEP_DEG_S steps, until the rudder passes its limit or no steady turn
-    exists any more; otherwise a wanted yaw rate without a steady turn raises ValueError.
+    exists any more; otherwise a wanted yaw rate without a steady turn raises InputError.
     """
     far = math.radians(AUTO_LIMIT_DEG_S) if auto else max(magnitudes, default=0.0)
     grid = np.union1d(np.arange(0.0, far + 1e-15, math.radians(CURVE_STEP_DEG_S)), magnitudes)
@@ -122,7 +122,7 @@ def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
             if auto:
                 break
             reach = math.degrees(side * grid[max(len(found) - 1, 0)])
-            raise ValueError(
+            raise validate.InputError(
                 f"yaw_rates_deg_s: no steady turn at r = {math.degrees(r):.4g} deg/s with the rudder "
                 f"within +-{math.degrees(max_rudder_rad):g} deg; the steady yaw rates of this ship "
                 f"reach about {reach:.3g} deg/s on this side")
@@ -185,7 +185,7 @@ def steady_turn_curve(ship=None, speed_kn=15.0, yaw_rates_deg_s=None, max_rudder
         names = {math.radians(x): x for x in asked}  # report the rates exactly as asked
         targets = list(names)
         if not targets:
-            raise ValueError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
+            raise validate.InputError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
     solutions = {}
     for side in (-1.0, 1.0):
         wanted = [abs(t) for t in targets if t * side >= 0]

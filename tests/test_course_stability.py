@@ -177,7 +177,7 @@ def test_a_stable_symmetric_ship_pulls_out_to_zero_on_both_sides():
     (lambda: reverse_spiral_test(gain_s=-1), "gain_s"),
 ])
 def test_bad_input_names_the_parameter(call, name):
-    with pytest.raises(ValueError, match=name):
+    with pytest.raises(InputError, match=name):
         call()
 
 

@@ -9,6 +9,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+from ..validate import InputError
 from .mathjax import install_mathjax
 from .paths import notebooks_dir
 from .run import execute
@@ -50,14 +51,14 @@ def find_chromium():
 
 
 def check_out_dir(out_dir, names, force=False):
-    """Raise ValueError if out_dir is a file or would overwrite one of names without force; return out_dir."""
+    """Raise InputError if out_dir is a file or would overwrite one of names without force; return out_dir."""
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
-        raise ValueError(f"--out {out_dir} is an existing file; give a folder for the report")
+        raise InputError(f"--out {out_dir} is an existing file; give a folder for the report")
     if not force:
         existing = [str(out_dir / name) for name in names if (out_dir / name).exists()]
         if existing:
-            raise ValueError(f"{', '.join(existing)} exists; pass --force to overwrite")
+            raise InputError(f"{', '.join(existing)} exists; pass --force to overwrite")
     return out_dir
 
 

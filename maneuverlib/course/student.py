@@ -20,6 +20,7 @@ from pathlib import Path
 
 import nbformat
 
+from ..validate import InputError
 from .paths import notebooks_dir as default_notebooks_dir
 
 BEGIN = "### BEGIN SOLUTION"
@@ -43,7 +44,7 @@ GUARD_IMPORT = ("from maneuverlib.teach import selfcheck  # noqa: F401 - cells t
                 "exercise then say so")
 
 
-class EditionError(ValueError):
+class EditionError(InputError):
     """Raised when an edition would be written where it must not be (the message says why and what to do)."""
 
 
@@ -60,12 +61,12 @@ def strip_solutions(source):
         stripped = line.strip()
         if stripped == BEGIN:
             if inside:
-                raise ValueError("nested '### BEGIN SOLUTION'")
+                raise EditionError("nested '### BEGIN SOLUTION'")
             inside, hints, indent = True, [], line[: len(line) - len(line.lstrip())]
             continue
         if stripped == END:
             if not inside:
-                raise ValueError("'### END SOLUTION' without a BEGIN")
+                raise EditionError("'### END SOLUTION' without a BEGIN")
             out.append(f"{indent}# YOUR CODE HERE")
             out.extend(hints)
             out.append(f'{indent}raise NotImplementedError("{_hint_sentence(hints)}")')
@@ -77,7 +78,7 @@ def strip_solutions(source):
         else:
             out.append(line)
     if inside:
-        raise ValueError("'### BEGIN SOLUTION' without an END")
+        raise EditionError("'### BEGIN SOLUTION' without an END")
     return "\n".join(out), count
 
 

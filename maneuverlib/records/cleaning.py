@@ -19,6 +19,7 @@ from scipy.ndimage import median_filter
 from scipy.signal import savgol_filter
 
 from ..units import knots_to_m_s
+from ..validate import InputError
 from .geodesy import to_local_metres
 
 MIN_ROWS = 20                # below this no smoothing window and no approach can be told apart
@@ -27,7 +28,7 @@ MIN_WINDOW_SAMPLES = 7
 MAX_SMOOTH_SAMPLES = 101     # longer windows are applied on a block-averaged copy (cost O(N), not O(N W))
 
 
-class RecordError(ValueError):
+class RecordError(InputError):
     """A trial record that cannot be evaluated; the message says what is wrong and where."""
 
 

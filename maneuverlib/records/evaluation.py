@@ -12,6 +12,7 @@ import numpy as np
 from ..geometry import overshoot_angles, turning_geometry
 from ..results import Mark
 from ..units import knots_to_m_s
+from ..validate import InputError
 from .cleaning import Record, RecordError, read_record
 from .execute import Execute, crossing_time, detect_execute, rudder_levels, value_at
 
@@ -246,7 +247,7 @@ def evaluate(path_or_record, trial, angle_deg=None, execute_s=None, length_m=Non
     if trial == "zigzag":
         return evaluate_zigzag(record, heading_deg=angle_deg, rudder_deg=angle_deg, execute_s=execute_s,
                                length_m=length_m)
-    raise ValueError(f"trial must be 'circle' or 'zigzag', got {trial!r}")
+    raise InputError(f"trial must be 'circle' or 'zigzag', got {trial!r}")
 
 
 def circle_metrics(record, execute_s=None):
