@@ -6,7 +6,16 @@ import independent_abs
 import numpy as np
 import pytest
 
-from maneuverlib import cli, modified, pullout_test, reverse_spiral_test, spiral_test, steady_turn_curve, straight_run
+from maneuverlib import (
+                         InputError,
+                         cli,
+                         modified,
+                         pullout_test,
+                         reverse_spiral_test,
+                         spiral_test,
+                         steady_turn_curve,
+                         straight_run,
+)
 from maneuverlib.linear import linear_model, nomoto, stability_index
 from maneuverlib.ship import default_ship_path, load_ship
 from maneuverlib.stability_trials import DEFAULT_SPIRAL_STEPS_DEG
