@@ -8,10 +8,14 @@ rate (rad/s), north and east position (m), heading (rad, clockwise from north) a
 import functools
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .validate import InputError
+
+if TYPE_CHECKING:  # ship.py needs no import of the model at run time
+    from .ship import Ship
 
 STATE_NAMES = ("u", "v", "r", "x0", "y0", "psi", "delta")
 
@@ -79,8 +83,33 @@ def force_scale(ship, u):
     return 0.5 * ship.rho_kg_m3 * ship.L_m * ship.L_m * u * u
 
 
-def hull_forces(ship, u, v, r, delta, u_c):
-    """Return the dimensional hull forces (X_H in N, Y_H in N, N_H in N m) at one state."""
+def hull_forces(ship: "Ship", u: float, v: float, r: float, delta: float,
+                u_c: float) -> tuple[float, float, float]:
+    """Return the dimensional hull forces (X_H in N, Y_H in N, N_H in N m) at one state (docs/model.md §4-5).
+
+    Parameters
+    ----------
+    ship : Ship
+        The ship.
+    u, v : float
+        Surge and sway speed in m/s (u > 0).
+    r : float
+        Yaw rate in rad/s.
+    delta : float
+        Rudder angle in rad, positive to port.
+    u_c : float
+        Command speed in m/s (sets eta = u_c / u).
+
+    Returns
+    -------
+    tuple of float
+        (X_H in N, Y_H in N, N_H in N m).
+
+    Raises
+    ------
+    ModelValidityError
+        If u <= 0 (the model's range of validity).
+    """
     if not u > 0:
         raise ModelValidityError(f"surge speed u = {u!r} m/s is outside the model's validity "
                                  f"(the ABS model needs u > 0)")
@@ -139,8 +168,20 @@ class Model:
         ])
 
 
-def prepare(ship):
-    """Return a Model for ship, with its mass matrix inverted once."""
+def prepare(ship: "Ship") -> Model:
+    """Return a Model for ship, with its mass matrix inverted once.
+
+    Parameters
+    ----------
+    ship : Ship
+        The ship.
+
+    Returns
+    -------
+    Model
+        What a simulation needs: the inverse mass matrix, the force scale and the right-hand side
+        ``rhs(t, state, u_c, rate)``.
+    """
     inverse = np.linalg.inv(mass_matrix(ship))
     return Model(ship=ship, inverse_mass=tuple(float(x) for x in inverse.ravel()), mass_kg=ship.mass_kg,
                  scale_per_u2=force_scale(ship, 1.0), L_m=ship.L_m,

@@ -5,6 +5,7 @@ The drag force is ``F_d = 1/2 rho A Cd |V| V`` against the velocity, with ``A = 
 ``[x, z, u, w]`` for the thrown ball. Everything is SI; names carry the unit at the boundary.
 """
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -136,8 +137,8 @@ def _ground(t, state, *args):
     return state[0] if len(state) == 2 else state[1]
 
 
-_ground.terminal = True
-_ground.direction = -1
+_ground.terminal = True  # type: ignore[attr-defined]  # solve_ivp reads an event's attributes
+_ground.direction = -1  # type: ignore[attr-defined]
 
 
 def _sampled(solution, t_end, names, points=400):
@@ -191,11 +192,30 @@ def _horizon(height_m, speed_m_s, vt, g):
     return 10.0 * (2 * speed_m_s / g + apex / max(vt, 1e-9) + math.sqrt(2 * apex / g) + vt / g) + 10.0
 
 
-def drop(mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None, air=None,
-         cd_of_reynolds=None):
+def drop(mass_kg: float | None = None, diameter_m: float | None = None, drag_coefficient: float | None = None,
+         height_m: float | None = None, air: Air | None = None,
+         cd_of_reynolds: Callable[[float], float] | None = None) -> DropResult:
     """Return a DropResult for a ball released at rest; defaults are Exercise 1's table-tennis ball.
 
-    ``cd_of_reynolds`` (a function of Re) replaces the constant drag coefficient, for the extension.
+    Parameters
+    ----------
+    mass_kg, diameter_m, drag_coefficient, height_m : float or None, optional
+        The ball and the drop height (kg, m, nondimensional, m), each within the plausible range of
+        data/balls.toml; None takes Exercise 1's value.
+    air : Air or None, optional
+        Density, viscosity and g; None is the course's air.
+    cd_of_reynolds : callable or None, optional
+        Cd as a function of the Reynolds number, replacing the constant drag coefficient.
+
+    Returns
+    -------
+    DropResult
+        Fall time, terminal speed, impact speed and the time series.
+
+    Raises
+    ------
+    InputError
+        For a value outside its range (the message names it and the range).
     """
     default_air, case, _ = load_ball_cases()
     air = _air(air, default_air)
@@ -210,6 +230,8 @@ def drop(mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None, ai
     rho = air.density_kg_m3
     g, nu, area = air.g_m_s2, air.kinematic_viscosity_m2_s, math.pi * d**2 / 4
 
+    rhs: Callable[..., np.ndarray]
+    args: tuple[float, ...]
     if cd_of_reynolds is None:
         rhs = free_fall_rhs
         args = (m, rho, area, cd, g)
@@ -231,9 +253,32 @@ def drop(mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None, ai
                       series=series)
 
 
-def throw(drag=True, mass_kg=None, diameter_m=None, drag_coefficient=None, height_m=None,
-          speed_kmh=None, elevation_deg=None, air=None):
-    """Return a ThrowResult for a ball thrown from height_m; defaults are Exercise 2's ball."""
+def throw(drag: bool = True, mass_kg: float | None = None, diameter_m: float | None = None,
+          drag_coefficient: float | None = None, height_m: float | None = None, speed_kmh: float | None = None,
+          elevation_deg: float | None = None, air: Air | None = None) -> ThrowResult:
+    """Return a ThrowResult for a ball thrown from height_m; defaults are Exercise 2's ball.
+
+    Parameters
+    ----------
+    drag : bool, optional
+        With air drag (default) or in vacuum.
+    mass_kg, diameter_m, drag_coefficient, height_m : float or None, optional
+        The ball and the launch height (kg, m, nondimensional, m); None takes Exercise 2's value.
+    speed_kmh, elevation_deg : float or None, optional
+        Launch speed in km/h and elevation in deg, within data/balls.toml's ranges.
+    air : Air or None, optional
+        Density, viscosity and g; None is the course's air.
+
+    Returns
+    -------
+    ThrowResult
+        Range, flight time, apex and the time series.
+
+    Raises
+    ------
+    InputError
+        For a value outside its range.
+    """
     default_air, _, case = load_ball_cases()
     drag = validate.boolean("drag", drag)
     air = _air(air, default_air)

@@ -5,7 +5,7 @@ import pandas as pd
 
 from . import validate
 from .maneuvers import circle_test, crash_stop_test, initial_turning_test, zigzag_test
-from .ship import ship_or_default
+from .ship import Ship, ship_or_default
 from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, knots_to_m_s
 
 
@@ -45,9 +45,30 @@ def second_overshoot_limit_deg(l_over_v_s):
     return 17.5 + 0.75 * l_over_v_s
 
 
-def judge(L_m, speed_m_s, circle=None, initial_turning=None, zigzag_10=None, zigzag_20=None,
-          crash_stop=None):
-    """Return the list of Criterion for whichever trial results are given (metrics dicts)."""
+def judge(L_m: float, speed_m_s: float, circle: dict | None = None, initial_turning: dict | None = None,
+          zigzag_10: dict | None = None, zigzag_20: dict | None = None,
+          crash_stop: dict | None = None) -> list[Criterion]:
+    """Return the list of Criterion (IMO MSC.137(76)) for whichever trials' metrics are given.
+
+    Parameters
+    ----------
+    L_m : float
+        Ship length in m (> 0).
+    speed_m_s : float
+        Approach speed in m/s (> 0); L/V sets the zig-zag limits.
+    circle, initial_turning, zigzag_10, zigzag_20, crash_stop : dict or None, optional
+        The ``metrics`` of those trials (simulated or from a record); None leaves a criterion out.
+
+    Returns
+    -------
+    list of Criterion
+        One per judged criterion: name, value, limit, unit, passed and basis.
+
+    Raises
+    ------
+    InputError
+        For a length or speed that is not positive, or metrics that are not a dict.
+    """
     l_over_v = validate.positive("L_m", L_m) / validate.positive("speed_m_s", speed_m_s)
     for label, metrics in (("circle", circle), ("initial_turning", initial_turning), ("zigzag_10", zigzag_10),
                            ("zigzag_20", zigzag_20), ("crash_stop", crash_stop)):
@@ -79,8 +100,19 @@ def judge(L_m, speed_m_s, circle=None, initial_turning=None, zigzag_10=None, zig
     return found
 
 
-def criteria_table(criteria):
-    """Return a DataFrame of criteria: value, limit, unit, margin and result (pass or FAIL)."""
+def criteria_table(criteria: list[Criterion]) -> pd.DataFrame:
+    """Return a DataFrame of criteria: value, limit, unit, margin and result (pass or FAIL).
+
+    Parameters
+    ----------
+    criteria : list of Criterion
+        As ``judge`` returns them.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per criterion, indexed by its name.
+    """
     rows = [{"criterion": c.name, "value": c.value, "limit": c.limit, "unit": c.unit,
              "margin": c.limit - c.value, "result": "pass" if c.passed else "FAIL", "basis": c.basis}
             for c in criteria]
@@ -101,13 +133,37 @@ class IMOAssessment:
         return all(c.passed for c in self.criteria)
 
 
-def imo_criteria(ship=None, speed_kn=None, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S):
+def imo_criteria(ship: Ship | None = None, speed_kn: float | None = None,
+                 rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S) -> IMOAssessment:
     """Run the IMO set of trials for ship and return an IMOAssessment.
 
     The trials: 35 deg turning circles to port and starboard (the worse side is judged), the
     10 deg initial turning test, 10/10 and 20/20 zig-zags, and a crash stop (astern command equal to
     minus the approach speed), which the ABS model can follow only until the ship is at rest
     (u -> 0): its track reach up to that instant is judged.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float or None, optional
+        Approach speed in knots, 0.5 to 30; None, the default, is the ship's approach speed.
+    rate_deg_s : float or None, optional
+        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
+        instantaneously.
+
+    Returns
+    -------
+    IMOAssessment
+        ``criteria``, ``table``, the trial results in ``trials``, and ``passed``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
     """
     ship = ship_or_default(ship)
     speed_kn = ship.approach_speed_kn if speed_kn is None else validate.speed_kn("speed_kn", speed_kn)

@@ -2,6 +2,7 @@
 import math
 import tomllib
 from importlib import resources
+from importlib.resources.abc import Traversable
 from pathlib import Path
 
 from . import validate
@@ -35,8 +36,19 @@ def data_dir():
     return Path(str(resources.files("maneuverlib.data")))
 
 
-def data_path(*parts):
-    """Return the path of a file in the course's data folder, e.g. data_path("trials", "x.csv")."""
+def data_path(*parts: str) -> Traversable:
+    """Return the path of a file in the course's data folder, e.g. data_path("trials", "x.csv").
+
+    Parameters
+    ----------
+    *parts : str
+        Path components below the data folder.
+
+    Returns
+    -------
+    importlib.resources.abc.Traversable
+        The file (a pathlib.Path in a checkout or an installed package).
+    """
     return data_dir().joinpath(*parts)
 
 

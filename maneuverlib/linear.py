@@ -10,7 +10,7 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from . import validate
-from .ship import Derivatives, ship_or_default
+from .ship import Derivatives, Ship, ship_or_default
 from .units import MAX_RUDDER_DEG, knots_to_m_s
 
 
@@ -53,8 +53,19 @@ def stability_index_prime(derivatives, m_prime):
     return d.Yv * d.Nr - d.Nv * (d.Yr - m_prime)
 
 
-def stability_index(ship):
-    """Return the ship's C = Yv Nr - Nv (Yr - m'): C > 0 course-stable, C < 0 course-unstable."""
+def stability_index(ship: Ship | None) -> float:
+    """Return the ship's C = Yv Nr - Nv (Yr - m'): C > 0 course-stable, C < 0 course-unstable.
+
+    Parameters
+    ----------
+    ship : Ship or None
+        The ship (from ``load_ship`` or ``modified``); None is the course's VLCC.
+
+    Returns
+    -------
+    float
+        The stability index C (nondimensional).
+    """
     ship = ship_or_default(ship)
     return stability_index_prime(ship.derivatives, ship.m_prime)
 
@@ -72,8 +83,21 @@ def _speed_m_s(ship, speed_kn):
     return knots_to_m_s(ship.approach_speed_kn if speed_kn is None else validate.speed_kn("speed_kn", speed_kn))
 
 
-def eigenvalues(ship, speed_kn=None):
-    """Return the Eigenvalues of the linear sway-yaw system at speed_kn (default: approach speed)."""
+def eigenvalues(ship: Ship | None, speed_kn: float | None = None) -> Eigenvalues:
+    """Return the Eigenvalues of the linear sway-yaw system at speed_kn.
+
+    Parameters
+    ----------
+    ship : Ship or None
+        The ship (from ``load_ship`` or ``modified``); None is the course's VLCC.
+    speed_kn : float or None, optional
+        Speed in knots, 0.5 to 30; None, the default, is the ship's approach speed.
+
+    Returns
+    -------
+    Eigenvalues
+        The two eigenvalues, nondimensional (``prime``) and in 1/s (``per_second``), by real part.
+    """
     ship = ship_or_default(ship)
     speed = _speed_m_s(ship, speed_kn)
     prime = np.linalg.eigvals(linear_model(ship).A)
@@ -115,8 +139,19 @@ class NomotoSeconds:
     T3_s: float
 
 
-def nomoto(ship):
-    """Return the Nomoto constants of the linear model: r/delta = K (1 + T3 s)/((1 + T1 s)(1 + T2 s))."""
+def nomoto(ship: Ship | None) -> Nomoto:
+    """Return the Nomoto constants of the linear model: r/delta = K (1 + T3 s)/((1 + T1 s)(1 + T2 s)).
+
+    Parameters
+    ----------
+    ship : Ship or None
+        The ship (from ``load_ship`` or ``modified``); None is the course's VLCC.
+
+    Returns
+    -------
+    Nomoto
+        K', T1', T2', T3' (nondimensional) and the first-order T' = T1' + T2' - T3'.
+    """
     lin = linear_model(ship)
     M, D, b = lin.M, lin.D, lin.b
     det_d = np.linalg.det(D)  # equals the stability index C (tests/test_linear.py checks it)

@@ -6,17 +6,18 @@ Rudder sign convention: positive ``rudder_deg`` turns the ship to port (docs/mod
 """
 import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import fsolve
 
 from . import validate
-from .abs_model import accelerations, prepare
+from .abs_model import Model, accelerations, prepare
 from .geometry import overshoot_angles, turning_geometry
 from .results import TrialResult, mark_at
 from .rudder import SteeringGear
-from .ship import ship_or_default
+from .ship import Ship, ship_or_default
 from .simulate import ATOL, RTOL, U_MIN_M_S, Crossing, Phase, Trajectory, run_phase
 from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_SPEED_KN, MIN_SPEED_KN, knots_to_m_s, rudder_range_text
 
@@ -37,7 +38,8 @@ STEADY_WINDOW_LV = 5.0
 STEADY_TOLERANCE = 1e-3
 
 
-def trial_setup(ship, speed_kn, rate_deg_s):
+def trial_setup(ship: Ship | None, speed_kn: float,
+                rate_deg_s: float | None) -> tuple[Ship, Model, float, SteeringGear]:
     """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs."""
     ship = ship_or_default(ship)
     speed = validate.speed_kn("speed_kn", speed_kn)
@@ -95,19 +97,63 @@ def _side(turn):
     return "port" if turn < 0 else "starboard"
 
 
-def initial_state(u_c):
+def initial_state(u_c: float) -> np.ndarray:
     """Return the state of a ship running straight ahead at u = u_c, rudder amidships."""
     return np.array([u_c, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
 
 
-def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, rate_deg_s=None,
-                 start=None, sample_s=1.0, rtol=RTOL, atol=ATOL, execute_s=0.0):
+def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 0.0,
+                 duration_s: float = 1000.0, rate_deg_s: float | None = None,
+                 start: Sequence[float] | None = None, sample_s: float = 1.0, rtol: float = RTOL, atol: float = ATOL,
+                 execute_s: float = 0.0) -> TrialResult:
     """Return a TrialResult for a run from straight ahead at speed_kn with a fixed rudder.
 
     The rudder is amidships until ``execute_s`` (default 0), then goes to ``rudder_deg`` and stays;
-    ``rate_deg_s=None`` moves it there at once (Exercise 4). ``start`` is an optional initial
-    (u, v, r) in m/s and rad/s; by default u = u_c, v = r = 0. The mark ``execute`` is the state
-    at execute_s.
+    ``rate_deg_s=None`` (the default here) moves it there at once (Exercise 4).
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    rudder_deg : float, optional
+        Rudder angle in deg, positive to port, within +-35 deg (the gear's limit); default 0.
+    duration_s : float, optional
+        Length of the run in s, 1 to 36000; default 1000.
+    rate_deg_s : float or None, optional
+        Rudder rate in deg/s (0.001 to 1000); None, the default, moves the rudder instantaneously.
+    start : sequence of 3 floats or None, optional
+        Initial (u, v, r) in m/s, m/s and rad/s, within (0.1 to 2) u_c, +-0.5 u_c and +-u_c/L;
+        None starts at u = u_c, v = r = 0.
+    sample_s : float, optional
+        Sampling interval of ``series`` in s, 0.01 to 600 (and at most 10^6 rows); default 1.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+    execute_s : float, optional
+        Time of the rudder execute in s, 0 to 3600 and less than ``duration_s``; default 0.
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "straight"; ``metrics``: the final ``u_m_s``, ``v_m_s``, ``r_deg_s``,
+        ``heading_deg``, ``x0_m``, ``y0_m``; ``marks``: ``execute``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import straight_run
+    >>> run = straight_run(rudder_deg=10.0, execute_s=100.0)
+    >>> run.marks["execute"].t_s
+    100.0
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     command = gear.command_rad(rudder_deg)
@@ -141,24 +187,62 @@ def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, ra
                        L_m=ship.L_m)
 
 
-def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
-                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, duration_s=None, sample_s=1.0, rtol=RTOL,
-                atol=ATOL):
+def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 35.0,
+                execute_s: float = 60.0, rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S,
+                duration_s: float | None = None, sample_s: float = 1.0, rtol: float = RTOL,
+                atol: float = ATOL) -> TrialResult:
     """Return a TrialResult of a turning circle: straight until execute_s, then rudder_deg.
-
-    Metrics (from the position and heading at execute): ``advance_m``, ``transfer_m`` (at 90 deg
-    of heading change), ``tactical_diameter_m`` (across, at 180 deg), ``time_to_90_s``,
-    ``time_to_180_s`` (from execute), and the steady turn at the end of the run:
-    ``steady_speed_ratio``, ``steady_drift_deg`` (atan2(-v, u), signed), ``steady_yaw_rate_deg_s``
-    (signed) and ``steady_turning_diameter_m`` (2 U/|r|). Transfer and tactical diameter are
-    positive towards the side of the turn; the result's ``turn_side`` says which side.
 
     The turn is steady when, over the last 5 L/V (L/V: time to sail one ship length), the yaw
     rate and the speed each vary by less than 0.1 % of their final value (docs/model.md §9).
-    ``duration_s=None`` (default) runs until the heading has turned 360 deg and the turn is steady,
-    at most 300 L/V after execute; a given ``duration_s`` runs exactly that long. Either way the
-    metrics ``steady_yaw_rate_change_pct`` and ``steady_speed_change_pct`` report the residual
-    change over that last window.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    rudder_deg : float, optional
+        Rudder angle in deg, positive to port (a port turn), nonzero, within +-35 deg; default 35.
+    execute_s : float, optional
+        Time of the rudder execute in s, 0 to 3600; default 60.
+    rate_deg_s : float or None, optional
+        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
+        instantaneously.
+    duration_s : float or None, optional
+        Length of the run in s (60 to 36000, at least 60 s after the execute); None, the default,
+        runs until the heading has turned 360 deg and the turn is steady, at most 300 L/V.
+    sample_s : float, optional
+        Sampling interval of ``series`` in s, 0.01 to 600 (and at most 10^6 rows); default 1.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "circle"; ``metrics`` (from the position and heading at execute): ``advance_m``,
+        ``transfer_m`` (at 90 deg of heading change), ``tactical_diameter_m`` (at 180 deg),
+        ``time_to_90_s``, ``time_to_180_s``, and the steady turn at the end: ``steady_speed_ratio``,
+        ``steady_drift_deg`` (atan2(-v, u)), ``steady_yaw_rate_deg_s`` (signed),
+        ``steady_turning_diameter_m`` (2 U/|r|), ``steady_yaw_rate_change_pct``,
+        ``steady_speed_change_pct``. Transfer and tactical diameter are positive towards the side
+        of the turn, ``turn_side``. ``marks``: ``execute``, ``turned_90``, ``turned_180``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import circle_test
+    >>> circle = circle_test(rudder_deg=35.0)
+    >>> circle.turn_side, round(circle.metrics["tactical_diameter_m"])
+    ('port', 1248)
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     command, turn = _turning_command(gear, rudder_deg, "a turning circle")
@@ -239,19 +323,60 @@ def _heading_change(psi_ref, turn, angle_deg):
     return lambda t, y: y[5] - target
 
 
-def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
-                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, reversals=4, sample_s=1.0, rtol=RTOL, atol=ATOL,
-                first_rudder="port"):
+def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 10.0,
+                heading_deg: float = 10.0, rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S,
+                reversals: int = 4, sample_s: float = 1.0, rtol: float = RTOL, atol: float = ATOL,
+                first_rudder: str = "port") -> TrialResult:
     """Return a TrialResult of a zig-zag rudder_deg/heading_deg; the first rudder to first_rudder.
 
-    ``rudder_deg`` is the size of the rudder angle (> 0); ``first_rudder`` is "port" (the default)
-    or "starboard", the side of the first rudder and so of the first turn.
-
     The rudder is executed at t = 0. Each reversal happens when the heading has changed by
-    heading_deg to the side of the turn; the run ends at the heading's extreme after the last of
-    ``reversals`` reversals. Metrics: ``overshoots_deg`` (list, one per reversal),
-    ``initial_turning_time_s`` (execute to first reversal), ``time_to_check_yaw_s`` (list: reversal
-    to the heading's extreme), ``period_s`` (first to third reversal), ``reversal_times_s``.
+    heading_deg to the side of the turn; the run ends at the heading's extreme after the last
+    reversal.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    rudder_deg : float, optional
+        Size of the rudder angle in deg, > 0 and at most 35; default 10.
+    heading_deg : float, optional
+        Check heading change in deg, 1 to 90; default 10.
+    rate_deg_s : float or None, optional
+        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
+        instantaneously.
+    reversals : int, optional
+        Number of rudder reversals, 1 to 20; default 4.
+    sample_s : float, optional
+        Sampling interval of ``series`` in s, 0.01 to 600 (and at most 10^6 rows); default 1.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+    first_rudder : {"port", "starboard"}, optional
+        Side of the first rudder, and so of the first turn; default "port".
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "zigzag"; ``metrics``: ``overshoots_deg`` (one per reversal),
+        ``initial_turning_time_s`` (execute to first reversal), ``time_to_check_yaw_s`` (reversal to
+        the heading's extreme), ``period_s`` (first to third reversal, NaN with fewer than 3),
+        ``reversal_times_s``; ``marks``: ``execute``, ``reversal_N``, ``extreme_N``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import zigzag_test
+    >>> [round(x, 1) for x in zigzag_test(rudder_deg=10, heading_deg=10).metrics["overshoots_deg"]]
+    [16.7, 28.9, 39.3, 28.9]
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     command = gear.command_rad(rudder_deg)
@@ -319,10 +444,48 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
                        L_m=ship.L_m, turn_side=first_rudder)
 
 
-def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
-                         rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, rtol=RTOL, atol=ATOL):
-    """Return a TrialResult with ``distance_m``: the track length from execute (t = 0) until the
-    heading has changed heading_deg, and ``time_s`` to get there (IMO initial turning ability)."""
+def initial_turning_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 10.0,
+                         heading_deg: float = 10.0, rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S,
+                         rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
+    """Return a TrialResult of the IMO initial turning test: the track from execute to heading_deg.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    rudder_deg : float, optional
+        Rudder angle in deg, positive to port, nonzero, within +-35 deg; default 10.
+    heading_deg : float, optional
+        Heading change that ends the run, in deg, 1 to 90; default 10.
+    rate_deg_s : float or None, optional
+        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
+        instantaneously.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "initial_turning"; ``metrics``: ``distance_m`` (track length from the execute at
+        t = 0 until the heading has changed heading_deg) and ``time_s``; ``marks``: ``turned``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import initial_turning_test
+    >>> round(initial_turning_test().metrics["distance_m"])
+    530
+    """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     command, turn = _turning_command(gear, rudder_deg, "an initial turning test")
     change = validate.in_range("heading_deg", heading_deg, *validate.HEADING_RANGE_DEG, "deg")
@@ -352,11 +515,28 @@ class NeutralRudder:
     v_m_s: float
 
 
-def neutral_rudder(ship=None, speed_kn=15.0):
+def neutral_rudder(ship: Ship | None = None, speed_kn: float = 15.0) -> NeutralRudder:
     """Return the NeutralRudder of the steady straight course (r = 0) at command speed_kn.
 
     Solves u_dot = v_dot = r_dot = 0 with r = 0 for u, v and the rudder angle that cancels the
     single-screw asymmetry.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+
+    Returns
+    -------
+    NeutralRudder
+        ``rudder_deg`` (positive to port) and the ``u_m_s``, ``v_m_s`` of that course.
+
+    Raises
+    ------
+    InputError
+        For a bad argument, or when no steady straight course exists for this ship.
     """
     ship = ship_or_default(ship)
     u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
@@ -374,13 +554,45 @@ def neutral_rudder(ship=None, speed_kn=15.0):
     return NeutralRudder(math.degrees(delta), float(u), float(v))
 
 
-def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL, atol=ATOL):
+def crash_stop_test(ship: Ship | None = None, speed_kn: float = 15.0, astern_command_kn: float = -15.0,
+                    rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
     """Return a TrialResult of a crash stop: at t = 0 the command speed jumps to astern_command_kn.
 
     The run ends when the surge speed falls to the model's validity limit (u -> 0): the ABS model
-    knows no astern motion, so the stop is followed up to that instant and no further. Metrics:
-    ``track_reach_m`` (path length), ``head_reach_m`` (along the approach heading),
-    ``lateral_deviation_m`` and ``time_to_stop_s``.
+    knows no astern motion, so the stop is followed up to that instant and no further.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    astern_command_kn : float, optional
+        The astern command speed in knots, -30 to -0.5; default -15.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "crash_stop"; ``metrics``: ``track_reach_m`` (path length), ``head_reach_m``
+        (along the approach heading), ``lateral_deviation_m`` and ``time_to_stop_s``; ``marks``:
+        ``stopped``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import crash_stop_test
+    >>> round(crash_stop_test().metrics["track_reach_m"])
+    1928
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, None)
     astern = validate.in_range("astern_command_kn", astern_command_kn, -MAX_SPEED_KN, -MIN_SPEED_KN, "kn")

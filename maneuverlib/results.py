@@ -60,7 +60,7 @@ class TrialResult:
     kind: str
     settings: dict
     series: pd.DataFrame = _BuiltOnFirstRead()
-    metrics: dict
+    metrics: dict  # type: ignore[misc]  # series has no default: its descriptor says so at run time
     marks: dict = field(default_factory=dict)  # name -> Mark
     L_m: float = float("nan")
     turn_side: str = ""

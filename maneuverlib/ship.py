@@ -5,8 +5,10 @@ A ship is a frozen dataclass. To try a variant (Exercise 5), derive a new ship w
 """
 import dataclasses
 import functools
+import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from . import validate
 from .datafiles import check_fields, check_keys, data_path, entry_unit, entry_value, number, read_toml
@@ -127,8 +129,14 @@ def default_ship_path():
 
 
 @functools.cache
-def default_ship():
-    """Return the course's VLCC, read from data/vlcc.toml once (a Ship is immutable, so one serves all)."""
+def default_ship() -> Ship:
+    """Return the course's VLCC, read from data/vlcc.toml once (a Ship is immutable, so one serves all).
+
+    Returns
+    -------
+    Ship
+        The ship of data/vlcc.toml.
+    """
     return load_ship()
 
 
@@ -142,8 +150,27 @@ def ship_or_default(ship, name="ship"):
     return ship
 
 
-def load_ship(path=None):
-    """Return the Ship described by the TOML file at path (default: the course's VLCC)."""
+def load_ship(path: str | os.PathLike[str] | None = None) -> Ship:
+    """Return the Ship described by a TOML ship file.
+
+    Parameters
+    ----------
+    path : str, path-like or None, optional
+        The ship file (each value with its unit and source, as data/vlcc.toml); None, the default,
+        is the course's VLCC.
+
+    Returns
+    -------
+    Ship
+        Particulars (SI) and nondimensional derivatives, checked for plausible ranges and a
+        physical mass matrix.
+
+    Raises
+    ------
+    InputError
+        For a missing or malformed file, an unknown key or unit, or an implausible value (the
+        message names the file, the key and the value).
+    """
     if path is None:
         path = default_ship_path()
     doc = read_toml(path, what="ship file")
@@ -168,7 +195,7 @@ def load_ship(path=None):
     if xG != 0.0:
         raise validate.InputError(f"{path}: 'xG' must be 0: the course's equations put the centre of "
                                   f"gravity at midships (docs/model.md §2), got {xG!r}")
-    d = {}
+    d: dict[str, Any] = {}
     for key in ("a", "b", "c"):
         entry = doc["derivatives"][key]
         values = entry.get("value") if isinstance(entry, dict) else None
@@ -240,18 +267,40 @@ def check_physics(ship, where=""):
     return ship
 
 
-def modified(ship, scale=None, values=None, name=None):
+def modified(ship: Ship | None, scale: dict[str, float] | None = None, values: dict[str, float] | None = None,
+             name: str | None = None) -> Ship:
     """Return a copy of ship with derivatives or particulars scaled by factors and/or set to values.
 
-    ``scale`` and ``values`` map names to numbers. A name is a derivative (``"Yv"``, ``"a"``), a
-    group of :data:`DERIVATIVE_GROUPS` (``"single_screw"``), or a particular field of Ship
-    (``"m_prime"``, ``"Iz_prime"``). ``scale={"nonlinear_hull": 0}`` switches a group off.
-    The result is checked as a loaded file is: plausible ranges and a physical mass matrix.
+    A name is a derivative (``"Yv"``, ``"a"``), a group of :data:`DERIVATIVE_GROUPS`
+    (``"single_screw"``), or a particular field of Ship (``"m_prime"``, ``"Iz_prime"``).
+    ``scale={"nonlinear_hull": 0}`` switches a group off.
+
+    Parameters
+    ----------
+    ship : Ship or None
+        The ship to start from; None is the course's VLCC.
+    scale : dict of str to float, optional
+        Factors by name.
+    values : dict of str to float, optional
+        New values by name (nondimensional derivatives; particulars in their field's unit).
+    name : str or None, optional
+        Name of the variant; None keeps the ship's name.
+
+    Returns
+    -------
+    Ship
+        The variant, checked as a loaded file is: plausible ranges and a physical mass matrix.
+
+    Raises
+    ------
+    InputError
+        For an unknown name, a value that is not a number, or a non-physical result.
     """
     ship = ship_or_default(ship)
     if name is not None:
         name = validate.text("name", name)
-    derivative_changes, ship_changes = {}, {}
+    derivative_changes: dict[str, Any] = {}  # a float, or a tuple for a, b, c
+    ship_changes: dict[str, float] = {}
 
     def expand(key):
         if key in DERIVATIVE_GROUPS:

@@ -12,6 +12,7 @@ Each returns a :class:`~maneuverlib.results.TrialResult` whose ``points`` is the
 points. Sign convention as everywhere in the course: positive rudder turns to port, so ``r < 0``.
 """
 import math
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
@@ -19,6 +20,7 @@ import pandas as pd
 from . import validate
 from .maneuvers import initial_state, trial_setup
 from .results import TrialResult, mark_at
+from .ship import Ship
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
 from .steady_turn import AUTO_LIMIT_DEG_S
 from .units import DEFAULT_RUDDER_RATE_DEG_S
@@ -47,12 +49,35 @@ DEFAULT_SPIRAL_STEPS_DEG = (10.0, 8.0, 6.0, 5.0, 4.5, 4.0, 3.5, 3.0, 2.5, 2.0, 1
 DEFAULT_REVERSE_RATES_DEG_S = tuple(np.round(np.arange(-0.28, 0.2801, 0.04), 2))
 
 
-def is_steady(t_s, r_deg_s, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S):
+def is_steady(t_s: Sequence[float] | np.ndarray, r_deg_s: Sequence[float] | np.ndarray,
+              window_s: float = STEADY_WINDOW_S, tol_deg_s: float = STEADY_TOL_DEG_S) -> bool:
     """Return True if a sampled yaw rate is steady: |r(t_end) - r(t_end - window_s)| < tol_deg_s.
 
     The value window_s before the last sample is interpolated linearly between samples; a record
     shorter than window_s is never steady. This is the criterion every trial here applies at the
     end of each window.
+
+    Parameters
+    ----------
+    t_s : array_like of float
+        Sample times in s, increasing.
+    r_deg_s : array_like of float
+        Yaw rate at those times in deg/s.
+    window_s : float, optional
+        The window in s (> 0); default 300.
+    tol_deg_s : float, optional
+        The tolerance in deg/s (> 0); default 0.0002.
+
+    Returns
+    -------
+    bool
+        Whether the yaw rate changed by less than ``tol_deg_s`` over the last ``window_s``.
+
+    Examples
+    --------
+    >>> from maneuverlib import is_steady
+    >>> is_steady([0.0, 300.0, 600.0], [0.1, 0.1, 0.1])
+    True
     """
     t = np.asarray(t_s, dtype=float)
     r = np.asarray(r_deg_s, dtype=float)
@@ -96,25 +121,68 @@ def _steady_row(leg, rudder_deg, state, held, steady):
             "hold_s": float(held), "steady": bool(steady)}
 
 
-def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_DEG,
-                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S,
-                max_hold_s=MAX_HOLD_S, sample_s=5.0, rtol=RTOL, atol=ATOL):
-    """Return a TrialResult of the direct (Dieudonne) spiral.
+def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
+                rudder_steps_deg: Sequence[float] = DEFAULT_SPIRAL_STEPS_DEG,
+                rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, window_s: float = STEADY_WINDOW_S,
+                tol_deg_s: float = STEADY_TOL_DEG_S, max_hold_s: float = MAX_HOLD_S, sample_s: float = 5.0,
+                rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
+    """Return a TrialResult of the direct (Dieudonne) spiral, with its steady points as ``points``.
 
     From the straight course the rudder goes to the first of ``rudder_steps_deg`` (one extreme) and
     is held until the turn is steady; then it steps through the sequence to the other extreme
-    ("down" leg) and back ("up" leg). Each step is held until the yaw rate is steady: it changed by
-    less than ``tol_deg_s`` over the last ``window_s`` seconds (default 0.0002 deg/s in 300 s); a
-    step not steady after ``max_hold_s`` is kept with ``steady = False``. ``points`` holds, per
-    step, the leg, the rudder, the steady yaw rate, speed and drift, and the time the step took.
+    ("down" leg) and back ("up" leg). The loop is the range of rudder angles where the two legs
+    disagree (by more than 0.01 deg/s): there the ship keeps turning to the side it came from.
 
-    The loop is the range of rudder angles where the two legs disagree (by more than 0.01 deg/s):
-    there the ship keeps turning to the side it came from. Metrics: ``jump_rudder_down_deg`` and
-    ``jump_rudder_up_deg``, the rudder angles at which the yaw rate jumped to the other side on the
-    way down and on the way up (each within one step past its fold; NaN without a loop);
-    ``loop_width_deg``, their distance (0 without a loop); ``loop_height_deg_s``, the difference
-    of the two legs' yaw rates at zero rudder (NaN if the sequence misses 0); ``total_time_s``;
-    and the point lists ``rudder_deg``, ``yaw_rate_deg_s`` (both legs, in trial order).
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    rudder_steps_deg : sequence of float, optional
+        At least 3 rudder angles in deg (positive to port, within +-35), strictly falling or rising,
+        from one extreme to the other; default 10 to -10 deg, finer near zero.
+    rate_deg_s : float or None, optional
+        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
+        instantaneously.
+    window_s : float, optional
+        Steadiness window in s, 10 to 3600; default 300.
+    tol_deg_s : float, optional
+        A hold is steady when the yaw rate changed by less than this over the last ``window_s``
+        (deg/s, 1e-6 to 0.1); default 0.0002.
+    max_hold_s : float, optional
+        A hold not steady after this long (s, ``window_s`` to 10^6; default 20000) is kept with
+        ``steady = False``.
+    sample_s : float, optional
+        Sampling interval of ``series`` in s, 0.01 to 600; default 5.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "spiral"; ``points``: per step the leg, rudder, steady yaw rate, speed, drift, the
+        time held and whether it was steady; ``metrics``: ``jump_rudder_down_deg`` and
+        ``jump_rudder_up_deg`` (where the yaw rate jumped to the other side; NaN without a loop),
+        ``loop_width_deg`` (their distance, 0 without a loop), ``loop_height_deg_s`` (the legs'
+        difference at zero rudder), ``total_time_s``, and the lists ``rudder_deg``,
+        ``yaw_rate_deg_s``; ``marks``: ``jump_down``, ``jump_up``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import spiral_test
+    >>> spiral = spiral_test(speed_kn=15)
+    >>> round(spiral.metrics["loop_width_deg"], 1), round(spiral.metrics["loop_height_deg_s"], 3)
+    (7.5, 0.482)
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
@@ -180,18 +248,63 @@ def _loop_metrics(points):
     return metrics, rows
 
 
-def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S,
-                 window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S, max_hold_s=MAX_HOLD_S, sample_s=5.0,
-                 rtol=RTOL, atol=ATOL):
+def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 20.0,
+                 rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, window_s: float = STEADY_WINDOW_S,
+                 tol_deg_s: float = STEADY_TOL_DEG_S, max_hold_s: float = MAX_HOLD_S, sample_s: float = 5.0,
+                 rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
     """Return a TrialResult of the pull-out test, to port (+rudder_deg) and to starboard.
 
-    On each side the ship turns steadily with the rudder at +-|rudder_deg| (held until steady, the
-    criterion of spiral_test); then the rudder returns to zero and the yaw rate is followed until it
-    is steady again. A course-stable ship ends with r = 0 on both sides; an unstable one keeps a
-    residual turn on each side. ``series`` (index t_s from the rudder's return, column ``side``)
-    holds both runs; ``points`` one row per side. Metrics: ``residual_yaw_rate_port_deg_s``,
-    ``residual_yaw_rate_starboard_deg_s``, their difference ``residual_difference_deg_s`` (an
-    estimate of the loop height), the steady rates before the return and the times the decay took.
+    On each side the ship turns steadily with the rudder at +-|rudder_deg| (held until steady);
+    then the rudder returns to zero and the yaw rate is followed until it is steady again. A
+    course-stable ship ends with r = 0 on both sides; an unstable one keeps a residual turn.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    rudder_deg : float, optional
+        Size of the rudder angle of the turns in deg, nonzero, at most 35; default 20.
+    rate_deg_s : float or None, optional
+        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
+        instantaneously.
+    window_s : float, optional
+        Steadiness window in s, 10 to 3600; default 300.
+    tol_deg_s : float, optional
+        A hold is steady when the yaw rate changed by less than this over the last ``window_s``
+        (deg/s, 1e-6 to 0.1); default 0.0002.
+    max_hold_s : float, optional
+        A hold not steady after this long (s, ``window_s`` to 10^6; default 20000) is kept with
+        ``steady = False``.
+    sample_s : float, optional
+        Sampling interval of ``series`` in s, 0.01 to 600; default 5.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "pullout"; ``series`` (index t_s from the rudder's return, column ``side``) holds
+        both runs; ``points`` one row per side; ``metrics``: ``residual_yaw_rate_port_deg_s``,
+        ``residual_yaw_rate_starboard_deg_s``, their ``residual_difference_deg_s`` (an estimate of
+        the loop height), ``turn_yaw_rate_*_deg_s`` and ``decay_time_*_s``; ``marks``:
+        ``return_port``, ``return_starboard``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import pullout_test
+    >>> round(pullout_test().metrics["residual_difference_deg_s"], 3)
+    0.482
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
@@ -229,22 +342,72 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
                        points=pd.DataFrame(rows))
 
 
-def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERSE_RATES_DEG_S,
-                        rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, gain_s=DEFAULT_GAIN_S,
-                        integral_time_s=DEFAULT_INTEGRAL_TIME_S, controller_step_s=DEFAULT_CONTROLLER_STEP_S,
-                        window_s=STEADY_WINDOW_S, tol_deg_s=REVERSE_TOL_DEG_S, max_hold_s=MAX_HOLD_S, sample_s=5.0,
-                        rtol=RTOL, atol=ATOL):
+def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
+                        yaw_rates_deg_s: Sequence[float] = DEFAULT_REVERSE_RATES_DEG_S,
+                        rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, gain_s: float = DEFAULT_GAIN_S,
+                        integral_time_s: float = DEFAULT_INTEGRAL_TIME_S,
+                        controller_step_s: float = DEFAULT_CONTROLLER_STEP_S, window_s: float = STEADY_WINDOW_S,
+                        tol_deg_s: float = REVERSE_TOL_DEG_S, max_hold_s: float = MAX_HOLD_S,
+                        sample_s: float = 5.0, rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
     """Return a TrialResult of the reverse (Bech) spiral: the mean rudder that holds each yaw rate.
 
     A sampled PI controller on the yaw rate steers through the rate-limited gear: every
     ``controller_step_s`` it sets the command ``gain_s * (e + integral(e) / integral_time_s)`` with
-    ``e = r - r_target`` (positive rudder turns to port, so a yaw rate above the target asks for
-    more port rudder), clipped to the rudder limit (the integral then stops: no wind-up). The
+    ``e = r - r_target``, clipped to the rudder limit (the integral then stops: no wind-up). The
     targets are held in the given order, each starting from the last. A target is settled when over
     the last ``window_s`` the yaw rate stayed within ``tol_deg_s`` of it and the window's mean
-    rudder moved less than 0.01 deg from the window before; that window's mean rudder and yaw rate
-    are recorded. Metrics: the point lists ``rudder_deg``, ``yaw_rate_deg_s``, ``target_yaw_rate_deg_s``
-    and ``total_time_s``.
+    rudder moved less than 0.01 deg from the window before.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    yaw_rates_deg_s : sequence of float, optional
+        Target yaw rates in deg/s, at least one, each within +-2; default -0.28 to 0.28 in 0.04 steps.
+    rate_deg_s : float or None, optional
+        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
+        instantaneously.
+    gain_s : float, optional
+        Proportional gain in s (rudder rad per yaw rate rad/s), 1 to 10^4; default 300.
+    integral_time_s : float, optional
+        Integral time in s, 1 to 10^4; default 150.
+    controller_step_s : float, optional
+        Controller sampling interval in s, 0.1 to ``window_s / 4``; default 10.
+    window_s : float, optional
+        Settling window in s, 10 to 3600; default 300.
+    tol_deg_s : float, optional
+        The yaw rate stays this close to its target over the window (deg/s, 1e-6 to 0.1); default 0.002.
+    max_hold_s : float, optional
+        A target not settled after this long (s) is kept with ``steady = False``; default 20000.
+    sample_s : float, optional
+        Sampling interval of ``series`` in s, 0.01 to 600; default 5.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "reverse_spiral"; ``points``: per target the mean yaw rate and rudder, the time
+        held and whether it settled; ``metrics``: the lists ``rudder_deg``, ``yaw_rate_deg_s``,
+        ``target_yaw_rate_deg_s`` and ``total_time_s``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import reverse_spiral_test
+    >>> reverse = reverse_spiral_test(yaw_rates_deg_s=[-0.2, 0.0, 0.2])
+    >>> [round(x, 2) for x in reverse.metrics["rudder_deg"]]
+    [-3.37, -0.87, 1.48]
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)

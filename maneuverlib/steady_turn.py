@@ -9,6 +9,7 @@ measures the same curve by simulated trials.
 Sign convention as everywhere in the course: positive rudder turns to port, so ``r < 0``.
 """
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -17,7 +18,7 @@ from scipy.optimize import brentq, fsolve
 
 from . import validate
 from .abs_model import prepare
-from .ship import ship_or_default
+from .ship import Ship, ship_or_default
 from .units import knots_to_m_s
 
 # Continuation of the steady-turn curve: the largest step in yaw rate between two solves.
@@ -162,24 +163,55 @@ def _rudder_crossings(model, u_c, walk, target):
     return tuple(rates)
 
 
-def steady_turn_curve(ship=None, speed_kn=15.0, yaw_rates_deg_s=None, max_rudder_deg=35.0):
+def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
+                      yaw_rates_deg_s: Sequence[float] | None = None,
+                      max_rudder_deg: float = 35.0) -> SteadyTurnCurve:
     """Return the SteadyTurnCurve: the steady turns solved from u_dot = v_dot = r_dot = 0.
 
     At each yaw rate r the surge speed u, the sway speed v and the rudder angle delta that make all
     three accelerations vanish are found by root finding, starting from the straight course and
     stepping outward in r (at most 0.005 deg/s a step, each solve starting from the last), so that
-    the unstable middle branch is followed like the stable ones. ``yaw_rates_deg_s=None`` walks out
-    on both sides until the rudder passes ``max_rudder_deg`` or no steady turn exists. The folds
-    are located by brentq on the slope d delta / d r, and the zero-rudder turns by brentq on delta.
+    the unstable middle branch is followed like the stable ones. The folds are located by brentq
+    on the slope d delta / d r, and the zero-rudder turns by brentq on delta.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    yaw_rates_deg_s : sequence of float or None, optional
+        Yaw rates (deg/s, each within +-2) to tabulate; None, the default, walks out on both sides
+        until the rudder passes ``max_rudder_deg`` or no steady turn exists.
+    max_rudder_deg : float, optional
+        Largest rudder angle of the curve in deg, 1 to 90; default 35.
+
+    Returns
+    -------
+    SteadyTurnCurve
+        ``points`` (r_deg_s, rudder_deg, u_m_s, v_m_s, speed_m_s, drift_deg, stable), ``folds``,
+        ``zero_rudder_deg_s`` and ``loop_width_deg``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range, or an asked-for yaw rate with no steady turn within
+        the rudder limit.
+
+    Examples
+    --------
+    >>> from maneuverlib import steady_turn_curve
+    >>> curve = steady_turn_curve(speed_kn=15)
+    >>> round(curve.loop_width_deg, 2), [round(r, 3) for r in curve.zero_rudder_deg_s]
+    (7.16, [-0.254, 0.018, 0.228])
     """
     ship = ship_or_default(ship)
     u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
     max_rudder = math.radians(validate.in_range("max_rudder_deg", max_rudder_deg, 1.0, 90.0, "deg"))
     model = prepare(ship)
     auto = yaw_rates_deg_s is None
-    if auto:
-        targets = []
-    else:
+    targets: list[float] = []
+    if yaw_rates_deg_s is not None:
         asked = [validate.in_range("yaw_rates_deg_s", x, -AUTO_LIMIT_DEG_S, AUTO_LIMIT_DEG_S, "deg/s")
                  for x in np.atleast_1d(yaw_rates_deg_s).tolist()]
         names = {math.radians(x): x for x in asked}  # report the rates exactly as asked

@@ -13,13 +13,35 @@ MIN_SPEED_KN = 0.5
 MAX_SPEED_KN = 30.0
 
 
-def knots_to_m_s(speed_kn):
-    """Return a speed in knots as m/s."""
+def knots_to_m_s(speed_kn: float) -> float:
+    """Return a speed in knots as m/s.
+
+    Parameters
+    ----------
+    speed_kn : float or array
+        Speed in knots.
+
+    Returns
+    -------
+    float or array
+        Speed in m/s (1 kn = 1852/3600 m/s).
+    """
     return speed_kn * KNOT_M_S
 
 
-def m_s_to_knots(speed_m_s):
-    """Return a speed in m/s as knots."""
+def m_s_to_knots(speed_m_s: float) -> float:
+    """Return a speed in m/s as knots.
+
+    Parameters
+    ----------
+    speed_m_s : float or array
+        Speed in m/s.
+
+    Returns
+    -------
+    float or array
+        Speed in knots.
+    """
     return speed_m_s / KNOT_M_S
 
 

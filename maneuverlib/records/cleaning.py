@@ -11,6 +11,7 @@ GNSS positions are converted to a local east-north plane tangent to the WGS-84 e
 first fix (:mod:`maneuverlib.records.geodesy`).
 """
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,10 +48,28 @@ class Record:
     smooth_s: float = float("nan")
 
 
-def read_record(path, max_gap_s=5.0, smooth_s=None):
+def read_record(path: str | os.PathLike[str], max_gap_s: float = 5.0, smooth_s: float | None = None) -> Record:
     """Return a Record read from a CSV trial file (see clean_record).
 
-    Raises RecordError with a one-line message for a missing, empty or malformed file.
+    Parameters
+    ----------
+    path : str or path-like
+        The CSV file: ``time_s``, ``lat_deg``/``lon_deg`` or ``north_m``/``east_m``,
+        ``heading_deg``, optional ``rudder_deg`` and ``speed_kn`` (docs/model.md §12).
+    max_gap_s : float, optional
+        Longest dropout in s bridged by interpolation (> 0); default 5.
+    smooth_s : float or None, optional
+        Smoothing window in s; None, the default, takes it from the record's own time scale.
+
+    Returns
+    -------
+    Record
+        The record on a uniform time grid, in local metres, smoothed (and the raw signals).
+
+    Raises
+    ------
+    RecordError
+        With a one-line message for a missing, empty or malformed file (naming row and column).
     """
     try:
         raw = pd.read_csv(path, comment="#")

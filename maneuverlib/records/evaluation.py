@@ -5,6 +5,7 @@ the execute as the start of the rudder movement to the maneuver's commanded angl
 crossing after the execute only, and checks the numbers before returning them.
 """
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -238,9 +239,44 @@ def evaluate_zigzag(record, heading_deg=None, rudder_deg=None, execute_s=None, l
                             speed_m_s=approach_speed_m_s(record, t_e), notes=notes)
 
 
-def evaluate(path_or_record, trial, angle_deg=None, execute_s=None, length_m=None):
-    """Return the RecordEvaluation of a record (a path or a Record) for trial "circle" or "zigzag";
-    angle_deg is the circle's rudder angle or the zig-zag's angle (rudder = check heading)."""
+def evaluate(path_or_record: Record | str | os.PathLike[str], trial: str, angle_deg: float | None = None,
+             execute_s: float | None = None, length_m: float | None = None) -> RecordEvaluation:
+    """Return the RecordEvaluation of a record (a path or a Record) for trial "circle" or "zigzag".
+
+    Parameters
+    ----------
+    path_or_record : Record, str or path-like
+        A cleaned Record, or the path of a CSV trial file (read with ``read_record``).
+    trial : {"circle", "zigzag"}
+        The maneuver in the record.
+    angle_deg : float or None, optional
+        The commanded rudder angle in deg (for a zig-zag also the check heading); None, the
+        default, reads it from the record.
+    execute_s : float or None, optional
+        The execute instant in s, inside the record; None, the default, detects it on the rudder.
+    length_m : float or None, optional
+        The ship length in m (> 0), for the plausibility checks of a circle; None skips them.
+
+    Returns
+    -------
+    RecordEvaluation
+        ``metrics`` with the simulator's keys (as ``circle_test`` / ``zigzag_test``) plus
+        ``execute_s``, ``marks``, ``turn_side``, the detected ``execute`` and ``notes``.
+
+    Raises
+    ------
+    RecordError
+        When the record cannot support a metric (the message says why and where).
+    InputError
+        For a trial other than "circle" or "zigzag".
+
+    Examples
+    --------
+    >>> from maneuverlib import data_path, evaluate
+    >>> found = evaluate(data_path("trials", "synthetic_circle_35_port.csv"), "circle")
+    >>> found.turn_side, round(found.metrics["tactical_diameter_m"])
+    ('port', 1249)
+    """
     record = path_or_record if isinstance(path_or_record, Record) else read_record(path_or_record)
     if trial == "circle":
         return evaluate_circle(record, angle_deg=angle_deg, execute_s=execute_s, length_m=length_m)

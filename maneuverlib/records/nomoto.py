@@ -7,7 +7,7 @@ import pandas as pd
 from scipy.optimize import least_squares
 from scipy.signal import lfilter
 
-from .cleaning import RecordError
+from .cleaning import Record, RecordError
 from .evaluation import approach_speed_m_s, evaluate_zigzag
 from .execute import detect_execute
 
@@ -52,11 +52,39 @@ def _nomoto_response(t, delta_rad, gain, inv_t, r0, psi0_deg):
     return psi0_deg + np.degrees(np.concatenate([[0.0], np.cumsum(step)]))
 
 
-def fit_nomoto(record, execute_s=None, until_s=None, L_m=None, speed_m_s=None):
-    """Return the NomotoFit of a zig-zag record from the execute to until_s (default: the third
-    reversal, one period, or the record's end): K, T and the rudder offset by least squares on the
-    heading of the simulated response (scipy.optimize.least_squares), started from the best of a
-    scan in 1/T on which K and the offset are solved linearly."""
+def fit_nomoto(record: Record, execute_s: float | None = None, until_s: float | None = None,
+               L_m: float | None = None, speed_m_s: float | None = None) -> NomotoFit:
+    """Return the NomotoFit of a zig-zag record: K, T and the rudder offset by least squares.
+
+    Fitted from the execute to ``until_s`` on the heading of the simulated first-order response
+    (scipy.optimize.least_squares), started from the best of a scan in 1/T on which K and the
+    offset are solved linearly.
+
+    Parameters
+    ----------
+    record : Record
+        A cleaned zig-zag record with a ``rudder_deg`` column.
+    execute_s : float or None, optional
+        The execute in s; None, the default, detects it.
+    until_s : float or None, optional
+        End of the fitted part in s; None, the default, takes the third reversal (one period) or
+        the record's end.
+    L_m : float or None, optional
+        Ship length in m, for the nondimensional K' and T'; None leaves them NaN.
+    speed_m_s : float or None, optional
+        Approach speed in m/s for K' and T'; None, the default, reads it from the record.
+
+    Returns
+    -------
+    NomotoFit
+        ``K_per_s``, ``T_s``, ``rudder_offset_deg``, ``K_prime``, ``T_prime``, ``rms_deg`` and the
+        fitted ``heading_fit``.
+
+    Raises
+    ------
+    RecordError
+        For a record without a rudder column, or one that cannot be evaluated.
+    """
     d = record.data
     if "rudder_deg" not in d:
         raise RecordError(f"{record.source}: no rudder_deg column: a Nomoto fit needs the rudder")
