@@ -9,6 +9,7 @@ import functools
 import http.server
 import re
 import threading
+from pathlib import Path
 
 import pytest
 from offline_browser import offline_page, rendered
@@ -45,6 +46,20 @@ def test_every_notebook_is_a_page_in_course_order(site):
     for stem in stems:
         assert (site.html_dir / "notebooks" / f"{stem}.html").is_file(), stem
     assert site.front_page.is_file()
+
+
+def test_the_api_reference_page_lists_the_public_api_from_the_docstrings(site):
+    page = (site.html_dir / "docs" / "api.html").read_text(encoding="utf-8")
+    for name in ("circle_test", "zigzag_test", "spiral_test", "steady_turn_curve", "evaluate", "InputError"):
+        assert f'id="maneuverlib.{name}"' in page, name
+    # numpydoc sections rendered (napoleon), with units and ranges from the docstring
+    assert "Parameters" in page and "Returns" in page and "0.5 to 30 kn" in page
+
+
+def test_the_api_page_covers_everything_the_package_exports():
+    import maneuverlib  # noqa: PLC0415 - only this test needs the package itself
+    source = (Path(__file__).resolve().parent.parent / "docs" / "site" / "api.md").read_text(encoding="utf-8")
+    assert {n for n in maneuverlib.__all__ if f"maneuverlib.{n}\n" not in source} == set()
 
 
 def test_no_page_loads_a_script_or_style_from_the_network(site):

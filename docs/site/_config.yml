@@ -28,7 +28,13 @@ launch_buttons:
 repository:
   url: ""
 sphinx:
+  # The API reference (docs/site/api.md) is generated from the library's numpydoc docstrings.
+  extra_extensions: [sphinx.ext.autodoc, sphinx.ext.napoleon]
   config:
+    napoleon_google_docstring: false
+    napoleon_numpy_docstring: true
+    autodoc_typehints: description
+    autodoc_member_order: bysource
     # The folder _extra/ is copied to the site's root as it is (not scanned for scripts like _static/);
     # Sphinx puts mathjax_path under _static/, hence the ../
     html_extra_path: ["_extra"]

@@ -2,7 +2,8 @@
 
 The pages are staged in ``OUT/src``: the front page (``notebooks/00_course.ipynb`` if the course has
 one, else README.md), every notebook of ``notebooks/`` in order, executed here in fresh kernels, and
-docs/model.md. The table of contents is written from the notebooks that exist. Explorers (widgets)
+docs/model.md, and the API reference (docs/site/api.md: Sphinx autodoc of the library's
+numpydoc docstrings). The table of contents is written from the notebooks that exist. Explorers (widgets)
 become their static figure and metrics with a note that they are live in the Lab; no widget script
 is loaded. MathJax 3 is served from the site. The HTML is in ``OUT/_build/html``.
 """
@@ -118,13 +119,14 @@ def stage(src, executed, repo=None):
     for stem, nb in executed.items():
         nbformat.write(static_explorers(nb)[0], src / "notebooks" / f"{stem}.ipynb")
     shutil.copyfile(repo / "docs" / "model.md", src / "docs" / "model.md")
+    shutil.copyfile(repo / "docs" / "site" / "api.md", src / "docs" / "api.md")
     lessons = [f"notebooks/{stem}" for stem in executed if stem != FRONT_NOTEBOOK]
     if FRONT_NOTEBOOK in executed:
         root = f"notebooks/{FRONT_NOTEBOOK}"
     else:  # the README is the course map until the course has its own front-page notebook
         root = "index"
         shutil.copyfile(repo / "README.md", src / "index.md")
-    write_toc(src, root, [*lessons, "docs/model"])
+    write_toc(src, root, [*lessons, "docs/model", "docs/api"])
     install_mathjax(src / "_extra" / "mathjax3")
     return root, lessons
 
