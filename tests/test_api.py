@@ -18,8 +18,8 @@ from maneuverlib import (
 from maneuverlib.course.student import EditionError
 
 PACKAGE = Path(maneuverlib.__file__).parent
-# Left to their owners' issue (22 splits teach/selfcheck.py): private helpers, not public functions.
-PENDING = {"teach/selfcheck.py"}
+# Left to its owner, issue 22 (it splits the self-check module): private helpers, not public functions.
+PENDING = {"maneuverlib/teach/selfcheck.py"}
 
 
 def test_the_package_exports_what_a_user_needs():
@@ -44,7 +44,7 @@ def _raised_value_errors(path):
 
 
 def test_no_module_raises_a_bare_value_error():
-    found = {str(p.relative_to(PACKAGE)): _raised_value_errors(p) for p in PACKAGE.rglob("*.py")}
+    found = {str(p.relative_to(PACKAGE.parent)): _raised_value_errors(p) for p in PACKAGE.rglob("*.py")}
     assert {k: v for k, v in found.items() if v and k not in PENDING} == {}
 
 
