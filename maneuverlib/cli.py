@@ -7,6 +7,8 @@ import sys
 import pandas as pd
 
 from . import validate
+from .autopilot import TARGET_HEADING_RANGE_DEG
+from .environment import DIRECTION_RANGE_DEG, MAX_CURRENT_KN, MAX_WIND_KN
 from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, MAX_SPEED_KN, MIN_SPEED_KN, rudder_range_text
 
 
@@ -93,18 +95,41 @@ def cmd_run(args):
     _print(result.metrics, args.json, f"Final state after {result.settings['duration_s']:g} s (Exercise 4)")
 
 
+def _environment(args):
+    """Return the Environment of --current-kn/--current-to-deg/--wind-kn/--wind-from-deg (None if calm)."""
+    from .environment import Environment
+    if args.current_kn == 0 and args.wind_kn == 0:
+        return None
+    return Environment(current_kn=args.current_kn, current_to_deg=args.current_to_deg, wind_kn=args.wind_kn,
+                       wind_from_deg=args.wind_from_deg)
+
+
 def cmd_circle(args):
     from .maneuvers import circle_test
     result = circle_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
-                         execute_s=args.execute_s, rate_deg_s=_rate(args), duration_s=args.duration_s)
+                         execute_s=args.execute_s, rate_deg_s=_rate(args), duration_s=args.duration_s,
+                         environment=_environment(args))
     _print({**result.metrics, "turn_side": result.turn_side}, args.json, "Turning circle (Exercise 6)")
 
 
 def cmd_zigzag(args):
     from .maneuvers import zigzag_test
     result = zigzag_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
-                         heading_deg=args.heading_deg, rate_deg_s=_rate(args))
+                         heading_deg=args.heading_deg, rate_deg_s=_rate(args), environment=_environment(args))
     _print(result.metrics, args.json, f"Zig-zag {args.rudder_deg:g}/{args.heading_deg:g} (Exercise 7)")
+
+
+def cmd_autopilot(args):
+    from .autopilot import autopilot_test, holds_heading
+    result = autopilot_test(_ship(args), speed_kn=args.speed_kn, heading_deg=args.heading_deg,
+                            duration_s=args.duration_s, environment=_environment(args), rate_deg_s=_rate(args))
+    what = "course keeping" if args.heading_deg == 0 else f"course change of {args.heading_deg:+g} deg"
+    values = dict(result.metrics)
+    if args.heading_deg == 0:
+        values["verdict"] = holds_heading(result)[1]
+    if not args.json:
+        values = {k: v for k, v in values.items() if not (isinstance(v, float) and math.isnan(v))}
+    _print(_json_safe(values) if args.json else values, args.json, f"Heading autopilot: {what} (notebook 09)")
 
 
 def _float_list(text):
@@ -259,6 +284,16 @@ def build_parser():
                        default=DEFAULT_RUDDER_RATE_DEG_S, help="rudder rate, deg/s")
         g.add_argument("--instant", action="store_true", help="instantaneous rudder")
 
+    def environment_options(p):
+        p.add_argument("--current-kn", type=_number(0.0, MAX_CURRENT_KN, "kn"), default=0.0,
+                       help=f"uniform current in kn, 0 to {MAX_CURRENT_KN:g} and below --speed-kn")
+        p.add_argument("--current-to-deg", type=_number(*DIRECTION_RANGE_DEG, "deg"), default=0.0,
+                       help="direction the current sets towards, deg clockwise from north")
+        p.add_argument("--wind-kn", type=_number(0.0, MAX_WIND_KN, "kn"), default=0.0,
+                       help=f"true wind speed in kn, 0 to {MAX_WIND_KN:g}")
+        p.add_argument("--wind-from-deg", type=_number(*DIRECTION_RANGE_DEG, "deg"), default=0.0,
+                       help="direction the wind blows from, deg clockwise from north (90: from the east)")
+
     p = add("run", cmd_run, "Exercise 4: run the ABS model with a fixed rudder; print the final state")
     ship_options(p, 0.0)
     p.add_argument("--duration-s", type=duration, default=1000.0, help="duration in s")
@@ -269,11 +304,24 @@ def build_parser():
     rate_options(p)
     p.add_argument("--duration-s", type=duration, default=None,
                    help="duration in s (default: until the turn is steady, docs/model.md §9)")
+    environment_options(p)
     p = add("zigzag", cmd_zigzag, "Exercise 7: zig-zag test")
     ship_options(p, 10.0)
     p.add_argument("--heading-deg", type=_number(*validate.HEADING_RANGE_DEG, "deg"), default=10.0,
                    help="check heading in deg")
     rate_options(p)
+    environment_options(p)
+    p = add("autopilot", cmd_autopilot, "Notebook 09: the heading autopilot, course keeping (--heading-deg 0) "
+            "or a course change, in a wind and a current")
+    speed_option(p)
+    ship_file_option(p)
+    p.add_argument("--heading-deg", type=_number(*TARGET_HEADING_RANGE_DEG, "deg"), default=0.0,
+                   help="the heading to hold, deg from the start's (north); 0 = course keeping, "
+                        "else a course change (positive to starboard)")
+    p.add_argument("--duration-s", type=_number(60.0, validate.DURATION_RANGE_S[1], "s"), default=1000.0,
+                   help="duration in s")
+    rate_options(p)
+    environment_options(p)
     p = add("spiral", cmd_spiral, "Course stability: direct (Dieudonne) spiral, loop width and height")
     speed_option(p)
     ship_file_option(p)

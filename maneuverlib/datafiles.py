@@ -14,6 +14,7 @@ UNITS = {
     "kg": ("mass", 1.0),
     "t": ("mass", 1000.0),
     "kg/m^3": ("density", 1.0),
+    "m^2": ("area", 1.0),
     "m/s": ("speed", 1.0),
     "kn": ("speed", KNOT_M_S),
     "km/h": ("speed", 1 / 3.6),

@@ -3,6 +3,8 @@
 Each trial returns a :class:`TrialResult`: the time series as a DataFrame (index ``t_s``; SI units
 and degrees) and ``metrics``, a dict of named numbers in metres, seconds and degrees.
 Rudder sign convention: positive ``rudder_deg`` turns the ship to port (docs/model.md §2).
+Every trial takes ``environment``: None (calm, the default) or an ``environment.Environment`` with
+a uniform current and a steady wind (docs/model.md §13); it is then kept in ``settings``.
 """
 import functools
 import math
@@ -14,6 +16,7 @@ from scipy.optimize import fsolve
 
 from . import validate
 from .abs_model import accelerations, prepare
+from .environment import environment_or_none, prepare_in, through_water
 from .geometry import overshoot_angles, turning_geometry
 from .rudder import SteeringGear
 from .ship import ship_or_default
@@ -86,12 +89,19 @@ class TrialResult:
     turn_side: str = ""
 
 
-def _setup(ship, speed_kn, rate_deg_s):
-    """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs."""
+def _setup(ship, speed_kn, rate_deg_s, environment=None):
+    """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs; the model
+    is in the environment (a current, a wind) when one is given (docs/model.md §13)."""
     ship = ship_or_default(ship)
     speed = validate.speed_kn("speed_kn", speed_kn)
     gear = SteeringGear(rate_deg_s=rate_deg_s)
-    return ship, prepare(ship), knots_to_m_s(speed), gear
+    model = prepare_in(prepare(ship), environment_or_none(environment, speed))
+    return ship, model, knots_to_m_s(speed), gear
+
+
+def _environment_setting(environment):
+    """Return {"environment": environment} for a trial's settings, or {} in calm conditions."""
+    return {} if environment is None else {"environment": environment}
 
 
 def _l_over_v(ship, u_c):
@@ -155,13 +165,13 @@ def _mark(t, state):
 
 
 def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, rate_deg_s=None,
-                 start=None, sample_s=1.0, rtol=RTOL, atol=ATOL):
+                 start=None, sample_s=1.0, rtol=RTOL, atol=ATOL, environment=None):
     """Return a TrialResult for a run from straight ahead at speed_kn with a fixed rudder.
 
     ``rate_deg_s=None`` puts the rudder at ``rudder_deg`` from t = 0 (Exercise 4). ``start`` is an
     optional initial (u, v, r) in m/s and rad/s; by default u = u_c, v = r = 0.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s, environment)
     command = gear.command_rad(rudder_deg)
     duration = validate.in_range("duration_s", duration_s, *validate.DURATION_RANGE_S, "s")
     validate.sample_s("sample_s", sample_s, duration)
@@ -182,12 +192,13 @@ def straight_run(ship=None, speed_kn=15.0, rudder_deg=0.0, duration_s=1000.0, ra
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, duration_s=duration,
                     rate_deg_s=rate_deg_s)
+    settings.update(_environment_setting(environment))
     return TrialResult("straight", settings, functools.partial(trajectory.frame, sample_s), final, L_m=ship.L_m)
 
 
 def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
                 rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, duration_s=None, sample_s=1.0, rtol=RTOL,
-                atol=ATOL):
+                atol=ATOL, environment=None):
     """Return a TrialResult of a turning circle: straight until execute_s, then rudder_deg.
 
     Metrics (from the position and heading at execute): ``advance_m``, ``transfer_m`` (at 90 deg
@@ -204,7 +215,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     metrics ``steady_yaw_rate_change_pct`` and ``steady_speed_change_pct`` report the residual
     change over that last window.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s, environment)
     command, turn = _turning_command(gear, rudder_deg, "a turning circle")
     execute = validate.in_range("execute_s", execute_s, *validate.EXECUTE_RANGE_S, "s")
     l_over_v = _l_over_v(ship, u_c)
@@ -227,7 +238,9 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     if execute > 0:
         t, state, _ = run_phase(model, trajectory, 0.0, state, Phase(execute, u_c, 0.0, gear),
                                 rtol=rtol, atol=atol)
-    x_e, y_e, psi_e = state[3], state[4], state[5]
+    # Advance, transfer and tactical diameter are judged relative to the water (docs/model.md §13).
+    x_e, y_e = through_water(model, t, state[3], state[4])
+    psi_e = state[5]
     watch = [Crossing(f"turned_{angle}", _heading_change(psi_e, turn, angle), 0)
              for angle in (90, 180, 360)]
     # Without a duration the turn phase stops at 360 deg and is then extended window by window.
@@ -257,7 +270,8 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
         hits[angle] = hit
         marks[f"turned_{angle}"] = _mark(*hit)
     (t90, s90), (t180, s180) = hits[90], hits[180]
-    metrics = turning_geometry(x_e, y_e, psi_e, s90[3], s90[4], s180[3], s180[4], turn)
+    metrics = turning_geometry(x_e, y_e, psi_e, *through_water(model, t90, s90[3], s90[4]),
+                               *through_water(model, t180, s180[3], s180[4]), turn)
     metrics.update(time_to_90_s=t90 - execute, time_to_180_s=t180 - execute)
     u, v, r = state[0], state[1], state[2]
     speed = math.hypot(u, v)
@@ -271,6 +285,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     )
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, execute_s=execute,
                     rate_deg_s=rate_deg_s, duration_s=t)
+    settings.update(_environment_setting(environment))
     validate.sample_s("sample_s", sample_s, t)
     return TrialResult("circle", settings, functools.partial(trajectory.frame, sample_s),
                        {k: float(v) for k, v in metrics.items()}, marks, L_m=ship.L_m,
@@ -285,7 +300,7 @@ def _heading_change(psi_ref, turn, angle_deg):
 
 def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
                 rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, reversals=4, sample_s=1.0, rtol=RTOL, atol=ATOL,
-                first_rudder="port"):
+                first_rudder="port", environment=None):
     """Return a TrialResult of a zig-zag rudder_deg/heading_deg; the first rudder to first_rudder.
 
     ``rudder_deg`` is the size of the rudder angle (> 0); ``first_rudder`` is "port" (the default)
@@ -297,7 +312,7 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     ``initial_turning_time_s`` (execute to first reversal), ``time_to_check_yaw_s`` (list: reversal
     to the heading's extreme), ``period_s`` (first to third reversal), ``reversal_times_s``.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s, environment)
     command = gear.command_rad(rudder_deg)
     if command <= 0:
         raise validate.InputError(f"rudder_deg must be > 0 for a zig-zag (first_rudder gives the side), "
@@ -358,16 +373,17 @@ def zigzag_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=heading_deg,
                     rate_deg_s=rate_deg_s, reversals=reversals, first_rudder=first_rudder)
+    settings.update(_environment_setting(environment))
     validate.sample_s("sample_s", sample_s, t)
     return TrialResult("zigzag", settings, functools.partial(trajectory.frame, sample_s), metrics, marks,
                        L_m=ship.L_m, turn_side=first_rudder)
 
 
 def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=10.0,
-                         rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, rtol=RTOL, atol=ATOL):
+                         rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, rtol=RTOL, atol=ATOL, environment=None):
     """Return a TrialResult with ``distance_m``: the track length from execute (t = 0) until the
     heading has changed heading_deg, and ``time_s`` to get there (IMO initial turning ability)."""
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s, environment)
     command, turn = _turning_command(gear, rudder_deg, "an initial turning test")
     change = validate.in_range("heading_deg", heading_deg, *validate.HEADING_RANGE_DEG, "deg")
     rtol, atol = validate.tolerances(rtol, atol)
@@ -383,6 +399,7 @@ def initial_turning_test(ship=None, speed_kn=15.0, rudder_deg=10.0, heading_deg=
                                                 "an initial turning test"))
     metrics = {"distance_m": trajectory.track_length_m(), "time_s": t}
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=change, rate_deg_s=rate_deg_s)
+    settings.update(_environment_setting(environment))
     return TrialResult("initial_turning", settings, functools.partial(trajectory.frame, 1.0), metrics,
                        {"turned": _mark(t, state)}, L_m=ship.L_m, turn_side=_side(turn))
 
@@ -418,7 +435,7 @@ def neutral_rudder(ship=None, speed_kn=15.0):
     return NeutralRudder(math.degrees(delta), float(u), float(v))
 
 
-def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL, atol=ATOL):
+def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL, atol=ATOL, environment=None):
     """Return a TrialResult of a crash stop: at t = 0 the command speed jumps to astern_command_kn.
 
     The run ends when the surge speed falls to the model's validity limit (u -> 0): the ABS model
@@ -426,7 +443,7 @@ def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL
     ``track_reach_m`` (path length), ``head_reach_m`` (along the approach heading),
     ``lateral_deviation_m`` and ``time_to_stop_s``.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, None)
+    ship, model, u_c, gear = _setup(ship, speed_kn, None, environment)
     astern = validate.in_range("astern_command_kn", astern_command_kn, -MAX_SPEED_KN, -MIN_SPEED_KN, "kn")
     rtol, atol = validate.tolerances(rtol, atol)
     # The limit follows the slower of the two speeds; near rest (u << |u_c|) the deceleration
@@ -440,8 +457,10 @@ def crash_stop_test(ship=None, speed_kn=15.0, astern_command_kn=-15.0, rtol=RTOL
     if not stopped:
         raise validate.InputError(f"the ship did not stop within {t:.0f} s ({CRASH_STOP_LIMIT_LV:g} L/V); "
                                   f"use a stronger astern_command_kn (got {astern_command_kn!r} kn)")
-    metrics = {"track_reach_m": trajectory.track_length_m(), "head_reach_m": float(state[3]),
-               "lateral_deviation_m": float(state[4]), "time_to_stop_s": float(t)}
+    head, lateral = through_water(model, t, state[3], state[4])  # relative to the water, as the turn's
+    metrics = {"track_reach_m": trajectory.track_length_m(), "head_reach_m": float(head),
+               "lateral_deviation_m": float(lateral), "time_to_stop_s": float(t)}
     settings = dict(speed_kn=speed_kn, astern_command_kn=astern)
+    settings.update(_environment_setting(environment))
     return TrialResult("crash_stop", settings, functools.partial(trajectory.frame, 1.0), metrics,
                        {"stopped": _mark(t, state)}, L_m=ship.L_m)

@@ -11,6 +11,7 @@ from pathlib import Path
 from . import validate
 from .datafiles import check_fields, check_keys, data_path, entry_unit, entry_value, number, read_toml
 from .units import KNOT_M_S, MAX_SPEED_KN, MIN_SPEED_KN
+from .wind import Windage, read_windage
 
 SURGE_NAMES = ("Xup", "Xvr", "Xvv", "Xdd", "Xrr", "Xvvn", "Xddnn")
 SWAY_NAMES = ("Yvp", "Ys", "Yv", "Yvv", "Yr", "Ydr", "Yvr", "Yrp", "Yd", "Ydn", "Yrn", "Yvn",
@@ -104,6 +105,7 @@ class Ship:
     rho_kg_m3: float
     approach_speed_kn: float
     derivatives: Derivatives
+    windage: Windage | None = None  # the optional [windage] table: above-water areas for wind loads
 
     @property
     def mass_kg(self):
@@ -148,7 +150,7 @@ def load_ship(path=None):
         path = default_ship_path()
     doc = read_toml(path, what="ship file")
     path = Path(path)
-    check_keys(doc, ["ship", "sources", "particulars", "derivatives"], path, "top level")
+    check_keys(doc, ["ship", "sources", "particulars", "derivatives"], path, "top level", optional=("windage",))
     check_keys(doc["ship"], SHIP_KEYS, path, "ship", optional=SHIP_OPTIONAL_KEYS)
     sources = doc["sources"]
     if not isinstance(sources, dict) or not all(isinstance(v, str) for v in sources.values()):
@@ -183,7 +185,8 @@ def load_ship(path=None):
     name = doc["ship"].get("name")
     if not isinstance(name, str):
         raise validate.InputError(f"{path}: [ship] needs a 'name' string")
-    ship = Ship(name=name, derivatives=Derivatives(**d), **fields)
+    windage = read_windage(doc["windage"], sources, path) if "windage" in doc else None
+    ship = Ship(name=name, derivatives=Derivatives(**d), windage=windage, **fields)
     check_physics(ship, f"{path}: ")
     return ship
 
