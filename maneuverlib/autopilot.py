@@ -28,7 +28,7 @@ import numpy as np
 from scipy.optimize import brentq, fsolve
 
 from . import validate
-from .abs_model import hull_forces, prepare
+from .abs_model import ModelValidityError, hull_forces, prepare
 from .environment import EnvironmentModel
 from .linear import nomoto
 from .maneuvers import TrialResult, _environment_setting, _initial_state, _setup
@@ -259,7 +259,10 @@ def _accelerations(model, u, v, delta, psi, u_c):
 
 def _solve(residual, guess, what):
     """Return fsolve's solution of residual from guess, or raise InputError naming what failed."""
-    solution, _, ok, message = fsolve(residual, guess, full_output=True, xtol=1e-12)
+    try:
+        solution, _, ok, message = fsolve(residual, guess, full_output=True, xtol=1e-12)
+    except ModelValidityError:  # the iteration went astern: no straight course ahead exists nearby
+        ok, message = 0, "the search reached u <= 0, where the model ends"
     if ok != 1 or max(abs(x) for x in residual(solution)) > 1e-6:
         raise validate.InputError(f"no steady straight course found ({what}): {message}")
     return solution
