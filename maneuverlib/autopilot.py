@@ -1,4 +1,4 @@
-"""A heading autopilot (docs/model.md §14): PID on the heading, through the rate-limited steering gear.
+"""A heading autopilot (docs/model.md §16): PID on the heading, through the rate-limited steering gear.
 
 The controller, in the course's rudder sign (positive rudder turns to port), with the heading
 error e = psi - psi_d wrapped to (-180, 180] deg:
@@ -13,7 +13,7 @@ steering gear (docs/model.md §6) moves the rudder towards it at its rate.
 
 Tuning: pole placement on the first-order Nomoto model T r' + r = K delta that notebook 03
 identifies (T. I. Fossen, Handbook of Marine Craft Hydrodynamics and Motion Control, 2nd ed.,
-Wiley 2021, ch. 15, "PID pole placement"; also his 2011 edition, ch. 12). The closed loop
+Wiley 2021, ch. 15, motion control systems: PID pole placement for the Nomoto model). The closed loop
 T psi'' + (1 - K Kd) psi' - K Kp (psi - psi_d) = 0 gets the natural frequency w_n and damping zeta:
 
     Kp = -T w_n^2 / K,   Kd = (1 - 2 zeta w_n T) / K,   Ki = w_n Kp / 10.

@@ -1,4 +1,4 @@
-"""A uniform, steady current and a steady wind (docs/model.md §13).
+"""A uniform, steady current and a steady wind (docs/model.md §15).
 
 Current: the water moves at ``current_kn`` towards ``current_to_deg`` (the direction it sets to,
 clockwise from north). The state's u and v are the ship's velocity relative to the water: for a

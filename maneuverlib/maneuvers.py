@@ -4,7 +4,7 @@ Each trial returns a :class:`TrialResult`: the time series as a DataFrame (index
 and degrees) and ``metrics``, a dict of named numbers in metres, seconds and degrees.
 Rudder sign convention: positive ``rudder_deg`` turns the ship to port (docs/model.md §2).
 Every trial takes ``environment``: None (calm, the default) or an ``environment.Environment`` with
-a uniform current and a steady wind (docs/model.md §13); it is then kept in ``settings``.
+a uniform current and a steady wind (docs/model.md §15); it is then kept in ``settings``.
 """
 import functools
 import math
@@ -91,7 +91,7 @@ class TrialResult:
 
 def _setup(ship, speed_kn, rate_deg_s, environment=None):
     """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs; the model
-    is in the environment (a current, a wind) when one is given (docs/model.md §13)."""
+    is in the environment (a current, a wind) when one is given (docs/model.md §15)."""
     ship = ship_or_default(ship)
     speed = validate.speed_kn("speed_kn", speed_kn)
     gear = SteeringGear(rate_deg_s=rate_deg_s)
@@ -238,7 +238,7 @@ def circle_test(ship=None, speed_kn=15.0, rudder_deg=35.0, execute_s=60.0,
     if execute > 0:
         t, state, _ = run_phase(model, trajectory, 0.0, state, Phase(execute, u_c, 0.0, gear),
                                 rtol=rtol, atol=atol)
-    # Advance, transfer and tactical diameter are judged relative to the water (docs/model.md §13).
+    # Advance, transfer and tactical diameter are judged relative to the water (docs/model.md §15).
     x_e, y_e = through_water(model, t, state[3], state[4])
     psi_e = state[5]
     watch = [Crossing(f"turned_{angle}", _heading_change(psi_e, turn, angle), 0)

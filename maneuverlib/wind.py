@@ -1,4 +1,4 @@
-"""Wind loads on a merchant ship (docs/model.md §13): Isherwood's (1972) regression.
+"""Wind loads on a merchant ship (docs/model.md §15): Isherwood's (1972) regression.
 
 R. M. Isherwood, "Wind resistance of merchant ships", Trans. RINA 115 (1972) 327-338, fitted the
 wind-tunnel results of merchant-ship models with, at each relative wind angle gamma (0 = wind from

@@ -1,4 +1,4 @@
-"""The heading autopilot (docs/model.md §14): Nomoto pole placement, the clipped PID without
+"""The heading autopilot (docs/model.md §16): Nomoto pole placement, the clipped PID without
 wind-up, course keeping in a beam wind (against the solved steady course), course changes."""
 import json
 import math

@@ -92,9 +92,9 @@ def dangling_sections(texts, sections):
     return missing
 
 
-def test_model_reference_has_sections_one_to_fourteen_in_order():
+def test_model_reference_has_sections_one_to_sixteen_in_order():
     numbers = [int(n) for n in re.findall(r"^## (\d+)\. ", MODEL_MD.read_text(encoding="utf-8"), flags=re.M)]
-    assert numbers == list(range(1, 15))
+    assert numbers == list(range(1, 17))
 
 
 def test_no_tracked_file_names_a_document_that_is_not_in_the_repository():
@@ -117,13 +117,13 @@ def test_no_tracked_file_mentions_material_outside_the_repository(word):
 
 
 def test_the_checks_catch_a_missing_document_and_a_missing_section():
-    gone_section, gone_doc, gone_notebook = "docs/model.md §" + "15", "docs/nothere" + ".md", "09_gone" + ".ipynb"
+    gone_section, gone_doc, gone_notebook = "docs/model.md §" + "98", "docs/nothere" + ".md", "09_gone" + ".ipynb"
     scratch, module = "notebooks/scratch" + ".ipynb", "maneuverlib/scratch" + ".py"
     texts = {scratch: f"see {gone_section} and {gone_doc} and {gone_notebook}",
              "README.md": "[model](docs/model.md), data/vlcc.toml, 01_free_fall.ipynb, docs/model.md §5",
-             module: "docs/model.md §3-" + "16"}
+             module: "docs/model.md §3-" + "99"}
     assert dangling_documents(texts) == [(scratch, gone_doc), (scratch, gone_notebook)]
-    assert dangling_sections(texts, model_sections()) == [(scratch, 15), (module, 16)]
+    assert dangling_sections(texts, model_sections()) == [(scratch, 98), (module, 99)]
 
 
 def test_markdown_links_in_notebooks_resolve():
