@@ -31,7 +31,8 @@ from . import validate
 from .abs_model import ModelValidityError, hull_forces, prepare
 from .environment import EnvironmentModel
 from .linear import nomoto
-from .maneuvers import TrialResult, _environment_setting, _initial_state, _setup
+from .maneuvers import environment_setting, initial_state, trial_setup
+from .results import TrialResult
 from .ship import ship_or_default
 from .sideslip import reference_resistance
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
@@ -129,7 +130,7 @@ def autopilot_test(ship=None, speed_kn=15.0, heading_deg=0.0, duration_s=1000.0,
     time with the rudder at its limit); of a course change ``overshoot_deg`` and
     ``settling_time_s`` (within 2 % of the change for good), NaN for course keeping.
     """
-    ship, model, u_c, gear = _setup(ship, speed_kn, rate_deg_s, environment)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     target_deg = validate.in_range("heading_deg", heading_deg, *TARGET_HEADING_RANGE_DEG, "deg")
     duration = validate.in_range("duration_s", duration_s, 60.0, validate.DURATION_RANGE_S[1], "s")
     dt = validate.in_range("step_s", step_s, *STEP_RANGE_S, "s")
@@ -140,7 +141,7 @@ def autopilot_test(ship=None, speed_kn=15.0, heading_deg=0.0, duration_s=1000.0,
         raise validate.InputError(f"controller must be a function like autopilot.pid_step, "
                                   f"got {validate._shown(controller)}")
     target, limit = math.radians(target_deg), math.radians(gear.max_rudder_deg)
-    trajectory, t, state, integral = Trajectory(), 0.0, _initial_state(u_c), 0.0
+    trajectory, t, state, integral = Trajectory(), 0.0, initial_state(u_c), 0.0
     while t < duration:
         command, integral = controller(gains, wrap_rad(state[5] - target), float(state[2]), integral, dt, limit)
         if not (isinstance(command, float | int) and abs(command) <= limit * (1 + 1e-12)):
@@ -152,7 +153,7 @@ def autopilot_test(ship=None, speed_kn=15.0, heading_deg=0.0, duration_s=1000.0,
     metrics = _autopilot_metrics(ship, model, trajectory, u_c, target, limit, duration)
     settings = dict(speed_kn=speed_kn, heading_deg=target_deg, duration_s=duration, rate_deg_s=rate_deg_s,
                     step_s=dt, gains=gains)
-    settings.update(_environment_setting(environment))
+    settings.update(environment_setting(environment))
     return TrialResult("autopilot", settings, functools.partial(trajectory.frame, sample_s), metrics, L_m=ship.L_m,
                        turn_side="" if target_deg == 0 else ("starboard" if target_deg > 0 else "port"))
 
@@ -270,7 +271,7 @@ def _solve(residual, guess, what):
 
 def steady_course(ship=None, speed_kn=15.0, heading_deg=0.0, environment=None):
     """Return the SteadyCourse at command speed_kn on heading_deg in environment (solved, not simulated)."""
-    ship, model, u_c, _ = _setup(ship, speed_kn, None, environment)
+    ship, model, u_c, _ = trial_setup(ship, speed_kn, None, environment)
     psi = math.radians(validate.in_range("heading_deg", heading_deg, *TARGET_HEADING_RANGE_DEG, "deg"))
     scale = np.array([100 / u_c, 100 / u_c, 100 * ship.L_m / u_c])
 
