@@ -107,7 +107,7 @@ def wrap_rad(angle):
 def _check_gains(gains):
     """Return gains, or raise InputError unless it is a PIDGains of finite numbers."""
     if not isinstance(gains, PIDGains):
-        raise validate.InputError(f"gains must be a PIDGains(kp, kd_s, ki_per_s) or None, got {validate._shown(gains)}")
+        raise validate.InputError(f"gains must be a PIDGains(kp, kd_s, ki_per_s) or None, got {validate.shown(gains)}")
     for name in ("kp", "kd_s", "ki_per_s"):
         validate.in_range(f"gains.{name}", getattr(gains, name), -1e6, 1e6)
     return gains
@@ -139,7 +139,7 @@ def autopilot_test(ship=None, speed_kn=15.0, heading_deg=0.0, duration_s=1000.0,
     gains = _check_gains(nomoto_gains(ship, speed_kn, natural_frequency_rad_s, damping) if gains is None else gains)
     if not callable(controller):
         raise validate.InputError(f"controller must be a function like autopilot.pid_step, "
-                                  f"got {validate._shown(controller)}")
+                                  f"got {validate.shown(controller)}")
     target, limit = math.radians(target_deg), math.radians(gear.max_rudder_deg)
     trajectory, t, state, integral = Trajectory(), 0.0, initial_state(u_c), 0.0
     while t < duration:
@@ -147,7 +147,7 @@ def autopilot_test(ship=None, speed_kn=15.0, heading_deg=0.0, duration_s=1000.0,
         if not (isinstance(command, float | int) and abs(command) <= limit * (1 + 1e-12)):
             raise validate.InputError(
                 f"the controller's rudder command must be a number of radians between {-limit:.4f} and {limit:.4f} "
-                f"(the gear's {gear.max_rudder_deg:g} deg), got {validate._shown(command)} at t = {t:.0f} s")
+                f"(the gear's {gear.max_rudder_deg:g} deg), got {validate.shown(command)} at t = {t:.0f} s")
         t, state, _ = run_phase(model, trajectory, t, state, Phase(min(t + dt, duration), u_c, float(command), gear),
                                 rtol=rtol, atol=atol)
     metrics = _autopilot_metrics(ship, model, trajectory, u_c, target, limit, duration)

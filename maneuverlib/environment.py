@@ -65,7 +65,7 @@ def environment_or_none(environment, speed_kn=None):
         return None
     if not isinstance(environment, Environment):
         raise validate.InputError(f"environment must be an Environment(current_kn, current_to_deg, wind_kn, "
-                                  f"wind_from_deg) or None, got {validate._shown(environment)}")
+                                  f"wind_from_deg) or None, got {validate.shown(environment)}")
     if speed_kn is not None and environment.current_kn >= speed_kn:
         raise validate.InputError(f"current_kn must be below the ship's speed_kn = {speed_kn:g} kn "
                                   f"(0 to < {speed_kn:g} kn), got {environment.current_kn!r}")

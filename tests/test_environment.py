@@ -1,6 +1,7 @@
 """Current and wind (docs/model.md §15): the invariances a uniform current and a mirror must keep,
 zero wind and current as today's model bit for bit, Isherwood's loads and their signs, bad input."""
 import math
+import re
 import tomllib
 from pathlib import Path
 
@@ -178,6 +179,6 @@ def _vlcc_path():
 def test_the_isherwood_table_in_the_docs_is_the_one_the_code_uses():
     text = (Path(__file__).resolve().parent.parent / "docs" / "model.md").read_text()
     section = text[text.index("## 15. Current and wind"):]
-    rows = [line for line in section.splitlines() if line.startswith("| ") and "°" in line.split("|")[1]]
+    rows = [line for line in section.splitlines() if re.fullmatch(r"\| \d+° \|.*", line)]
     found = [tuple(float(x) for x in line.strip("| ").split(" | ")[1:]) for line in rows]
     assert found == list(wind.ISHERWOOD_A) + list(wind.ISHERWOOD_B) + list(wind.ISHERWOOD_C)
