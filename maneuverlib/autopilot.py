@@ -80,13 +80,20 @@ def nomoto_gains(ship=None, speed_kn=15.0, natural_frequency_rad_s=DEFAULT_NATUR
     return PIDGains(kp=kp, kd_s=(1.0 - 2.0 * zeta * wn * T) / K, ki_per_s=wn * kp / 10.0)
 
 
-def closed_loop_poles(ship=None, speed_kn=15.0, gains=None):
-    """Return the roots (1/s) of T s^2 + (1 - K Kd) s - K Kp = 0: the PD loop on Nomoto's model."""
+def closed_loop_poles(ship=None, speed_kn=15.0, gains=None, order=1):
+    """Return the roots (1/s) of the PD loop on Nomoto's model of the given order (1 or 2).
+
+    First order: T s^2 + (1 - K Kd) s - K Kp = 0. Second order, r/delta = K (1 + T3 s) /
+    ((1 + T1 s)(1 + T2 s)): T1 T2 s^3 + (T1 + T2 - K Kd T3) s^2 + (1 - K Kp T3 - K Kd) s - K Kp = 0.
+    """
     ship = ship_or_default(ship)
-    gains = nomoto_gains(ship, speed_kn) if gains is None else gains
-    constants = nomoto(ship).in_seconds(knots_to_m_s(validate.speed_kn("speed_kn", speed_kn)), ship.L_m)
-    K, T = constants.K_per_s, constants.T_s
-    return np.roots([T, 1.0 - K * gains.kd_s, -K * gains.kp])
+    gains = nomoto_gains(ship, speed_kn) if gains is None else _check_gains(gains)
+    order = validate.integer("order", order, 1, 2)
+    c = nomoto(ship).in_seconds(knots_to_m_s(validate.speed_kn("speed_kn", speed_kn)), ship.L_m)
+    K, kp, kd = c.K_per_s, gains.kp, gains.kd_s
+    if order == 1:
+        return np.roots([c.T_s, 1.0 - K * kd, -K * kp])
+    return np.roots([c.T1_s * c.T2_s, c.T1_s + c.T2_s - K * kd * c.T3_s, 1.0 - K * kp * c.T3_s - K * kd, -K * kp])
 
 
 def pid_step(gains, error_rad, yaw_rate_rad_s, integral_rad_s, dt_s, limit_rad):
