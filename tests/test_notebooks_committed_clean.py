@@ -42,7 +42,8 @@ def output_problems(name, nb):
 COMMITTED = committed_notebooks(ROOT)
 NOTEBOOKS = sorted(COMMITTED)
 EXPECTED = ["00_course", "01_free_fall", "02_ball_path", "03_linear_model", "04_nonlinear_abs_model",
-            "05_sideslip_penalty", "06_circle_test", "07_zigzag_test", "08_course_stability", "m1_full_scale_trial",
+            "05_sideslip_penalty", "06_circle_test", "07_zigzag_test", "08_course_stability",
+            "09_wind_current_autopilot", "m1_full_scale_trial",
             "m2_own_problem", "m3_report"]
 
 
