@@ -21,7 +21,7 @@ import numpy as np
 from . import validate
 from .datafiles import check_keys, entry_value
 
-# Isherwood (1972), Table 2 (also in T. I. Fossen, Handbook of Marine Craft Hydrodynamics and
+# Isherwood's (1972) tabulated coefficients (also in T. I. Fossen, Handbook of Marine Craft Hydrodynamics and
 # Motion Control, 2nd ed., Wiley 2021, ch. 10.1). Rows: gamma = 0, 10, ..., 180 deg.
 ISHERWOOD_ANGLES_DEG = tuple(range(0, 181, 10))
 ISHERWOOD_A = (  # A0 A1 A2 A3 A4 A5 A6
