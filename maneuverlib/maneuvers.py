@@ -3,6 +3,8 @@
 Each trial returns a :class:`TrialResult`: the time series as a DataFrame (index ``t_s``; SI units
 and degrees) and ``metrics``, a dict of named numbers in metres, seconds and degrees.
 Rudder sign convention: positive ``rudder_deg`` turns the ship to port (docs/model.md §2).
+Every trial takes ``environment``: None (calm, the default) or an ``environment.Environment`` with
+a uniform current and a steady wind (docs/model.md §15); it is then kept in ``settings``.
 """
 import functools
 import math
@@ -14,6 +16,7 @@ from scipy.optimize import fsolve
 
 from . import validate
 from .abs_model import Model, accelerations, prepare
+from .environment import Environment, EnvironmentModel, environment_or_none, prepare_in, through_water
 from .geometry import overshoot_angles, turning_geometry
 from .results import TrialResult, mark_at
 from .rudder import SteeringGear
@@ -38,13 +41,20 @@ STEADY_WINDOW_LV = 5.0
 STEADY_TOLERANCE = 1e-3
 
 
-def trial_setup(ship: Ship | None, speed_kn: float,
-                rate_deg_s: float | None) -> tuple[Ship, Model, float, SteeringGear]:
-    """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs."""
+def trial_setup(ship: Ship | None, speed_kn: float, rate_deg_s: float | None,
+                environment: Environment | None = None) -> tuple[Ship, Model | EnvironmentModel, float, SteeringGear]:
+    """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs; the model
+    is in the environment (a current, a wind) when one is given (docs/model.md §15)."""
     ship = ship_or_default(ship)
     speed = validate.speed_kn("speed_kn", speed_kn)
     gear = SteeringGear(rate_deg_s=rate_deg_s)
-    return ship, prepare(ship), knots_to_m_s(speed), gear
+    model = prepare_in(prepare(ship), environment_or_none(environment, speed))
+    return ship, model, knots_to_m_s(speed), gear
+
+
+def environment_setting(environment):
+    """Return {"environment": environment} for a trial's settings, or {} in calm conditions."""
+    return {} if environment is None else {"environment": environment}
 
 
 def _l_over_v(ship, u_c):
@@ -105,7 +115,7 @@ def initial_state(u_c: float) -> np.ndarray:
 def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 0.0,
                  duration_s: float = 1000.0, rate_deg_s: float | None = None,
                  start: Sequence[float] | None = None, sample_s: float = 1.0, rtol: float = RTOL, atol: float = ATOL,
-                 execute_s: float = 0.0) -> TrialResult:
+                 execute_s: float = 0.0, environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult for a run from straight ahead at speed_kn with a fixed rudder.
 
     The rudder is amidships until ``execute_s`` (default 0), then goes to ``rudder_deg`` and stays;
@@ -133,6 +143,8 @@ def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
         defaults 1e-6 and 1e-8.
     execute_s : float, optional
         Time of the rudder execute in s, 0 to 3600 and less than ``duration_s``; default 0.
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
 
     Returns
     -------
@@ -155,7 +167,7 @@ def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
     >>> run.marks["execute"].t_s
     100.0
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     command = gear.command_rad(rudder_deg)
     duration = validate.in_range("duration_s", duration_s, *validate.DURATION_RANGE_S, "s")
     execute = validate.in_range("execute_s", execute_s, *validate.EXECUTE_RANGE_S, "s")
@@ -183,6 +195,7 @@ def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, duration_s=duration,
                     rate_deg_s=rate_deg_s, execute_s=execute)
+    settings.update(environment_setting(environment))
     return TrialResult("straight", settings, functools.partial(trajectory.frame, sample_s), final, marks,
                        L_m=ship.L_m)
 
@@ -190,7 +203,7 @@ def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
 def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 35.0,
                 execute_s: float = 60.0, rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S,
                 duration_s: float | None = None, sample_s: float = 1.0, rtol: float = RTOL,
-                atol: float = ATOL) -> TrialResult:
+                atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of a turning circle: straight until execute_s, then rudder_deg.
 
     The turn is steady when, over the last 5 L/V (L/V: time to sail one ship length), the yaw
@@ -217,6 +230,8 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
     rtol, atol : float, optional
         Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
         defaults 1e-6 and 1e-8.
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
 
     Returns
     -------
@@ -244,7 +259,7 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
     >>> circle.turn_side, round(circle.metrics["tactical_diameter_m"])
     ('port', 1248)
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     command, turn = _turning_command(gear, rudder_deg, "a turning circle")
     execute = validate.in_range("execute_s", execute_s, *validate.EXECUTE_RANGE_S, "s")
     l_over_v = _l_over_v(ship, u_c)
@@ -267,7 +282,9 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
     if execute > 0:
         t, state, _ = run_phase(model, trajectory, 0.0, state, Phase(execute, u_c, 0.0, gear),
                                 rtol=rtol, atol=atol)
-    x_e, y_e, psi_e = state[3], state[4], state[5]
+    # Advance, transfer and tactical diameter are judged relative to the water (docs/model.md §15).
+    x_e, y_e = through_water(model, t, state[3], state[4])
+    psi_e = state[5]
     watch = [Crossing(f"turned_{angle}", _heading_change(psi_e, turn, angle), 0)
              for angle in (90, 180, 360)]
     # Without a duration the turn phase stops at 360 deg and is then extended window by window.
@@ -297,7 +314,8 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
         hits[angle] = hit
         marks[f"turned_{angle}"] = mark_at(*hit)
     (t90, s90), (t180, s180) = hits[90], hits[180]
-    metrics = turning_geometry(x_e, y_e, psi_e, s90[3], s90[4], s180[3], s180[4], turn)
+    metrics = turning_geometry(x_e, y_e, psi_e, *through_water(model, t90, s90[3], s90[4]),
+                               *through_water(model, t180, s180[3], s180[4]), turn)
     metrics.update(time_to_90_s=t90 - execute, time_to_180_s=t180 - execute)
     u, v, r = state[0], state[1], state[2]
     speed = math.hypot(u, v)
@@ -311,6 +329,7 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
     )
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, execute_s=execute,
                     rate_deg_s=rate_deg_s, duration_s=t)
+    settings.update(environment_setting(environment))
     validate.sample_s("sample_s", sample_s, t)
     return TrialResult("circle", settings, functools.partial(trajectory.frame, sample_s),
                        {k: float(v) for k, v in metrics.items()}, marks, L_m=ship.L_m,
@@ -326,7 +345,7 @@ def _heading_change(psi_ref, turn, angle_deg):
 def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 10.0,
                 heading_deg: float = 10.0, rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S,
                 reversals: int = 4, sample_s: float = 1.0, rtol: float = RTOL, atol: float = ATOL,
-                first_rudder: str = "port") -> TrialResult:
+                first_rudder: str = "port", environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of a zig-zag rudder_deg/heading_deg; the first rudder to first_rudder.
 
     The rudder is executed at t = 0. Each reversal happens when the heading has changed by
@@ -355,6 +374,8 @@ def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
         defaults 1e-6 and 1e-8.
     first_rudder : {"port", "starboard"}, optional
         Side of the first rudder, and so of the first turn; default "port".
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
 
     Returns
     -------
@@ -378,7 +399,7 @@ def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
     >>> [round(x, 1) for x in zigzag_test(rudder_deg=10, heading_deg=10).metrics["overshoots_deg"]]
     [16.7, 28.9, 39.3, 28.9]
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     command = gear.command_rad(rudder_deg)
     if command <= 0:
         raise validate.InputError(f"rudder_deg must be > 0 for a zig-zag (first_rudder gives the side), "
@@ -439,6 +460,7 @@ def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
     }
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=heading_deg,
                     rate_deg_s=rate_deg_s, reversals=reversals, first_rudder=first_rudder)
+    settings.update(environment_setting(environment))
     validate.sample_s("sample_s", sample_s, t)
     return TrialResult("zigzag", settings, functools.partial(trajectory.frame, sample_s), metrics, marks,
                        L_m=ship.L_m, turn_side=first_rudder)
@@ -446,7 +468,7 @@ def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
 
 def initial_turning_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 10.0,
                          heading_deg: float = 10.0, rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S,
-                         rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
+                         rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of the IMO initial turning test: the track from execute to heading_deg.
 
     Parameters
@@ -465,6 +487,8 @@ def initial_turning_test(ship: Ship | None = None, speed_kn: float = 15.0, rudde
     rtol, atol : float, optional
         Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
         defaults 1e-6 and 1e-8.
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
 
     Returns
     -------
@@ -486,7 +510,7 @@ def initial_turning_test(ship: Ship | None = None, speed_kn: float = 15.0, rudde
     >>> round(initial_turning_test().metrics["distance_m"])
     530
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     command, turn = _turning_command(gear, rudder_deg, "an initial turning test")
     change = validate.in_range("heading_deg", heading_deg, *validate.HEADING_RANGE_DEG, "deg")
     rtol, atol = validate.tolerances(rtol, atol)
@@ -502,6 +526,7 @@ def initial_turning_test(ship: Ship | None = None, speed_kn: float = 15.0, rudde
                                                 "an initial turning test"))
     metrics = {"distance_m": trajectory.track_length_m(), "time_s": t}
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=change, rate_deg_s=rate_deg_s)
+    settings.update(environment_setting(environment))
     return TrialResult("initial_turning", settings, functools.partial(trajectory.frame, 1.0), metrics,
                        {"turned": mark_at(t, state)}, L_m=ship.L_m, turn_side=_side(turn))
 
@@ -555,7 +580,7 @@ def neutral_rudder(ship: Ship | None = None, speed_kn: float = 15.0) -> NeutralR
 
 
 def crash_stop_test(ship: Ship | None = None, speed_kn: float = 15.0, astern_command_kn: float = -15.0,
-                    rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
+                    rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of a crash stop: at t = 0 the command speed jumps to astern_command_kn.
 
     The run ends when the surge speed falls to the model's validity limit (u -> 0): the ABS model
@@ -572,6 +597,8 @@ def crash_stop_test(ship: Ship | None = None, speed_kn: float = 15.0, astern_com
     rtol, atol : float, optional
         Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
         defaults 1e-6 and 1e-8.
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
 
     Returns
     -------
@@ -594,7 +621,7 @@ def crash_stop_test(ship: Ship | None = None, speed_kn: float = 15.0, astern_com
     >>> round(crash_stop_test().metrics["track_reach_m"])
     1928
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, None)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, None, environment)
     astern = validate.in_range("astern_command_kn", astern_command_kn, -MAX_SPEED_KN, -MIN_SPEED_KN, "kn")
     rtol, atol = validate.tolerances(rtol, atol)
     # The limit follows the slower of the two speeds; near rest (u << |u_c|) the deceleration
@@ -608,8 +635,10 @@ def crash_stop_test(ship: Ship | None = None, speed_kn: float = 15.0, astern_com
     if not stopped:
         raise validate.InputError(f"the ship did not stop within {t:.0f} s ({CRASH_STOP_LIMIT_LV:g} L/V); "
                                   f"use a stronger astern_command_kn (got {astern_command_kn!r} kn)")
-    metrics = {"track_reach_m": trajectory.track_length_m(), "head_reach_m": float(state[3]),
-               "lateral_deviation_m": float(state[4]), "time_to_stop_s": float(t)}
+    head, lateral = through_water(model, t, state[3], state[4])  # relative to the water, as the turn's
+    metrics = {"track_reach_m": trajectory.track_length_m(), "head_reach_m": float(head),
+               "lateral_deviation_m": float(lateral), "time_to_stop_s": float(t)}
     settings = dict(speed_kn=speed_kn, astern_command_kn=astern)
+    settings.update(environment_setting(environment))
     return TrialResult("crash_stop", settings, functools.partial(trajectory.frame, 1.0), metrics,
                        {"stopped": mark_at(t, state)}, L_m=ship.L_m)

@@ -18,7 +18,8 @@ import numpy as np
 import pandas as pd
 
 from . import validate
-from .maneuvers import initial_state, trial_setup
+from .environment import Environment
+from .maneuvers import environment_setting, initial_state, trial_setup
 from .results import TrialResult, mark_at
 from .ship import Ship
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
@@ -125,7 +126,7 @@ def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
                 rudder_steps_deg: Sequence[float] = DEFAULT_SPIRAL_STEPS_DEG,
                 rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, window_s: float = STEADY_WINDOW_S,
                 tol_deg_s: float = STEADY_TOL_DEG_S, max_hold_s: float = MAX_HOLD_S, sample_s: float = 5.0,
-                rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
+                rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of the direct (Dieudonne) spiral, with its steady points as ``points``.
 
     From the straight course the rudder goes to the first of ``rudder_steps_deg`` (one extreme) and
@@ -158,6 +159,8 @@ def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     rtol, atol : float, optional
         Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
         defaults 1e-6 and 1e-8.
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
 
     Returns
     -------
@@ -184,7 +187,7 @@ def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     >>> round(spiral.metrics["loop_width_deg"], 1), round(spiral.metrics["loop_height_deg_s"], 3)
     (7.5, 0.482)
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     steps = [float(x) for x in np.atleast_1d(rudder_steps_deg).tolist()]
     for x in steps:
@@ -211,7 +214,7 @@ def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     metrics.update(total_time_s=float(t), rudder_deg=points["rudder_deg"].tolist(),
                    yaw_rate_deg_s=points["r_deg_s"].tolist())
     settings = dict(speed_kn=speed_kn, rudder_steps_deg=list(steps), rate_deg_s=rate_deg_s, window_s=window,
-                    tol_deg_s=tol_deg_s, max_hold_s=max_hold)
+                    tol_deg_s=tol_deg_s, max_hold_s=max_hold, **environment_setting(environment))
     return TrialResult("spiral", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m,
                        points=points)
 
@@ -251,7 +254,7 @@ def _loop_metrics(points):
 def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 20.0,
                  rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, window_s: float = STEADY_WINDOW_S,
                  tol_deg_s: float = STEADY_TOL_DEG_S, max_hold_s: float = MAX_HOLD_S, sample_s: float = 5.0,
-                 rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
+                 rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of the pull-out test, to port (+rudder_deg) and to starboard.
 
     On each side the ship turns steadily with the rudder at +-|rudder_deg| (held until steady);
@@ -282,6 +285,8 @@ def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
     rtol, atol : float, optional
         Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
         defaults 1e-6 and 1e-8.
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
 
     Returns
     -------
@@ -306,7 +311,7 @@ def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
     >>> round(pullout_test().metrics["residual_difference_deg_s"], 3)
     0.482
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     size = abs(validate.finite("rudder_deg", rudder_deg))
     if size == 0:
@@ -337,7 +342,7 @@ def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
     metrics["residual_difference_deg_s"] = (metrics["residual_yaw_rate_starboard_deg_s"]
                                             - metrics["residual_yaw_rate_port_deg_s"])
     settings = dict(speed_kn=speed_kn, rudder_deg=size, rate_deg_s=rate_deg_s, window_s=window,
-                    tol_deg_s=tol_deg_s, max_hold_s=max_hold)
+                    tol_deg_s=tol_deg_s, max_hold_s=max_hold, **environment_setting(environment))
     return TrialResult("pullout", settings, pd.concat(frames), metrics, marks, L_m=ship.L_m,
                        points=pd.DataFrame(rows))
 
@@ -348,7 +353,8 @@ def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
                         integral_time_s: float = DEFAULT_INTEGRAL_TIME_S,
                         controller_step_s: float = DEFAULT_CONTROLLER_STEP_S, window_s: float = STEADY_WINDOW_S,
                         tol_deg_s: float = REVERSE_TOL_DEG_S, max_hold_s: float = MAX_HOLD_S,
-                        sample_s: float = 5.0, rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
+                        sample_s: float = 5.0, rtol: float = RTOL, atol: float = ATOL,
+                        environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of the reverse (Bech) spiral: the mean rudder that holds each yaw rate.
 
     A sampled PI controller on the yaw rate steers through the rate-limited gear: every
@@ -386,6 +392,8 @@ def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     rtol, atol : float, optional
         Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
         defaults 1e-6 and 1e-8.
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
 
     Returns
     -------
@@ -409,7 +417,7 @@ def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     >>> [round(x, 2) for x in reverse.metrics["rudder_deg"]]
     [-3.37, -0.87, 1.48]
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     gain = validate.in_range("gain_s", gain_s, 1.0, 1e4, "s")
     integral_time = validate.in_range("integral_time_s", integral_time_s, 1.0, 1e4, "s")
@@ -457,6 +465,7 @@ def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     metrics = {"rudder_deg": points["rudder_deg"].tolist(), "yaw_rate_deg_s": points["r_deg_s"].tolist(),
                "target_yaw_rate_deg_s": points["target_r_deg_s"].tolist(), "total_time_s": float(t)}
     settings = dict(speed_kn=speed_kn, yaw_rates_deg_s=targets, rate_deg_s=rate_deg_s, gain_s=gain,
-                    integral_time_s=integral_time, controller_step_s=dt, window_s=window, tol_deg_s=tol_deg_s)
+                    integral_time_s=integral_time, controller_step_s=dt, window_s=window, tol_deg_s=tol_deg_s,
+                    **environment_setting(environment))
     return TrialResult("reverse_spiral", settings, trajectory.frame(sample_s), metrics, L_m=ship.L_m,
                        points=points)

@@ -95,8 +95,10 @@ def test_no_module_imports_a_higher_layer():
 
 
 # Being made public by their owners' issues (22: the self-check engine; 25: the widget helpers).
-PENDING = {("maneuverlib.teach.stability_check", "maneuverlib.teach.selfcheck._compare")} | {
-    ("maneuverlib.teach.stability_explorer", f"maneuverlib.teach.explorers.{name}")
+PENDING = {(f"maneuverlib.teach.{m}", "maneuverlib.teach.selfcheck._compare")
+           for m in ("stability_check", "autopilot_check")} | {
+    (f"maneuverlib.teach.{m}", f"maneuverlib.teach.explorers.{name}")
+    for m in ("stability_explorer", "autopilot_explorer")
     for name in ("_checkbox", "_KeptLines", "_legend_above", "_number", "_slider")}
 
 
