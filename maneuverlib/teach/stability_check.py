@@ -6,7 +6,7 @@ reference is the library's own :func:`maneuverlib.course_stability.is_steady`.
 import numpy as np
 
 from ..course_stability import is_steady
-from .selfcheck import _compare
+from .compare import compare
 
 
 def _cases():
@@ -46,6 +46,6 @@ def is_steady_check(student):
         ("only the last two samples are compared: the window is window_s seconds long", last_two),
         ("a record shorter than one window counts as steady: it must return False", no_length),
     ]
-    return _compare("is_steady", student, is_steady, _cases(), mistakes,
+    return compare("is_steady", student, is_steady, _cases(), mistakes,
                     describe=lambda c: f"a record of {c[0][-1] - c[0][0]:g} s, window {c[2]:g} s, "
                                        f"tolerance {c[3]:g} deg/s")
