@@ -9,7 +9,7 @@ import independent_abs
 import numpy as np
 import pytest
 
-from maneuverlib import circle_test, load_ship, zigzag_test
+from maneuverlib import balls, circle_test, load_ship, zigzag_test
 from maneuverlib.teach import selfcheck as check
 
 KNOT = 1852.0 / 3600.0
@@ -111,20 +111,20 @@ CASES = {
     "free_fall_rhs": (check.free_fall_rhs, *free_fall_variants()),
     "ball_path_rhs": (check.ball_path_rhs, *ball_path_variants()),
     "abs_eom": (check.abs_eom, independent_abs.abs_eom(),
-                [(independent_abs.abs_eom("no_rigid_body"), "rigid-body terms m v r"),
-                 (independent_abs.abs_eom("rigid_body_sign"), "-m u r"),
+                [(independent_abs.abs_eom("no_rigid_body"), "m v r (surge) is missing; -m u r (sway) is missing"),
+                 (independent_abs.abs_eom("rigid_body_sign"), "+m u r in sway"),
                  (independent_abs.abs_eom("cross_flow"), "cross-flow"),
                  (independent_abs.abs_eom("no_loading"), "(eta - 1)"),
                  (independent_abs.abs_eom("one_set"), "set does not follow eta"),
                  (independent_abs.abs_eom("no_added_mass"), "added masses"),
                  (independent_abs.abs_eom("moment_length"), "one factor L")]),
     "surge_rhs": (check.surge_rhs, independent_abs.equation_rhs(0),
-                  [(independent_abs.equation_rhs(0, "no_rigid_body"), "rigid-body terms m v r"),
+                  [(independent_abs.equation_rhs(0, "no_rigid_body"), "m v r (surge) is missing"),
                    (independent_abs.equation_rhs(0, "surge_rigid_sign"), "+m v r"),
                    (independent_abs.equation_rhs(0, "one_set"), "set does not follow eta"),
                    (independent_abs.equation_rhs(0, "no_loading"), "(eta - 1)")]),
     "sway_rhs": (check.sway_rhs, independent_abs.equation_rhs(1),
-                 [(independent_abs.equation_rhs(1, "no_rigid_body"), "rigid-body terms"),
+                 [(independent_abs.equation_rhs(1, "no_rigid_body"), "-m u r (sway) is missing"),
                   (independent_abs.equation_rhs(1, "rigid_body_sign"), "-m u r"),
                   (independent_abs.equation_rhs(1, "cross_flow"), "cross-flow"),
                   (independent_abs.equation_rhs(1, "no_loading"), "(eta - 1)")]),
@@ -235,14 +235,14 @@ def test_the_checks_catalogue_lists_every_check():
     for number, checks in check.CHECKS.items():
         (path,) = root.glob(f"{number}_*.ipynb")
         text = path.read_text(encoding="utf-8")
-        used = set(re.findall(r"selfcheck\.(\w+)\(", text))
+        used = set(re.findall(r"(?:selfcheck|stability_check)\.(\w+)\(", text))
         assert used == {f.__name__ for f in checks}, path.name
 
 
 # The numbers of the "things to try" prompts, computed here as a student would (closed forms where
 # there are any), with one recognised mistake each.
 def drop_fraction_closed_form():
-    air, ball, _ = check.balls.load_ball_cases()
+    air, ball, _ = balls.load_ball_cases()
     v_t = math.sqrt(2 * ball.mass_kg * air.g_m_s2 / (air.density_kg_m3 * ball.area_m2 * ball.drag_coefficient))
     return math.sqrt(1 - math.exp(-2 * air.g_m_s2 * 30.0 / v_t**2))
 
@@ -262,9 +262,9 @@ def value_answer(name):
     from maneuverlib import modified, straight_run
     ship = load_ship()
     if name == "half_drag_recovery":
-        _, _, ball = check.balls.load_ball_cases()
-        full, vacuum = check.balls.throw().range_m, check.balls.throw(drag=False).range_m
-        return (check.balls.throw(drag_coefficient=ball.drag_coefficient / 2).range_m - full) / (vacuum - full)
+        _, _, ball = balls.load_ball_cases()
+        full, vacuum = balls.throw().range_m, balls.throw(drag=False).range_m
+        return (balls.throw(drag_coefficient=ball.drag_coefficient / 2).range_m - full) / (vacuum - full)
     if name == "stability_with_weaker_nv":
         d = modified(ship, scale={"Nv": 0.7}).derivatives
         return d.Yv * d.Nr - d.Nv * (d.Yr - ship.m_prime)
@@ -290,9 +290,33 @@ def test_a_things_to_try_check_accepts_the_number_and_names_a_mistake(name):
     assert "expected a number" in run(None).message
 
 
-def test_an_unwritten_exercise_stops_with_not_implemented():
+def test_an_unwritten_exercise_fails_with_its_hint_not_a_bare_colon():
     def placeholder(*args):
-        raise NotImplementedError("Exercise: write zddot")
-    with pytest.raises(NotImplementedError, match="free_fall_rhs is not written yet: Exercise: write zddot"):
-        check.free_fall_rhs(placeholder)
+        raise NotImplementedError("Compute zddot, the acceleration")
+    verdict = check.free_fall_rhs(placeholder)
+    assert not verdict and verdict.message == "free_fall_rhs is not written yet - Compute zddot, the acceleration."
+
+    def nbgrader_placeholder(*args):
+        # HINT: Compute zddot, the acceleration.
+        # YOUR CODE HERE
+        raise NotImplementedError()
+    verdict = check.free_fall_rhs(nbgrader_placeholder)
+    assert verdict.message == "free_fall_rhs is not written yet - Compute zddot, the acceleration."
+
+
+@pytest.mark.parametrize("answer", ["alias", "wrapper", "import"])
+def test_an_answer_that_delegates_to_the_library_scores_zero_and_says_so(answer):
+    from maneuverlib import balls
+
+    def wrapper(t, s, m, rho, A, Cd, g):
+        return balls.free_fall_rhs(t, s, m, rho, A, Cd, g)
+
+    def imported(t, s, m, rho, A, Cd, g):
+        from maneuverlib.balls import free_fall_rhs
+        return free_fall_rhs(t, s, m, rho, A, Cd, g)
+
+    student = {"alias": balls.free_fall_rhs, "wrapper": wrapper, "import": imported}[answer]
+    verdict = check.free_fall_rhs(student)
+    assert not verdict and verdict.mistake == "delegation"
+    assert "calls the library's reference (maneuverlib.balls" in verdict.message and "scores 0" in verdict.message
 

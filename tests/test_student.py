@@ -92,7 +92,7 @@ def test_student_edition_holds_no_solution_line(edition, path):
     assert all(c.get("outputs", []) == [] for c in student.cells if c.cell_type == "code")
     assert student.cells[0].source == EDITION_NOTE          # it says that maneuverlib holds the solutions
     assert "reference solutions" in EDITION_NOTE
-    body = [c for c in student.cells[1:] if "from maneuverlib.teach import selfcheck  # noqa" not in c.source]
+    body = [c for c in student.cells[1:] if "selfcheck.install_cell_guard()" not in c.source]
     assert len(body) == len(solution.cells)
     for a, b in zip(body, solution.cells):                   # everything outside the regions is unchanged
         if BEGIN not in b.source:

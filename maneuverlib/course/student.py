@@ -39,8 +39,8 @@ The course library `maneuverlib`, which the notebooks import, is the course's ph
 the reference solutions the checks compare with (e.g. `maneuverlib.balls.free_fall_rhs`). Write your own
 before you look there: graded work is marked on your cells, not on the library's."""
 
-GUARD_IMPORT = ("from maneuverlib.teach import selfcheck  # noqa: F401 - cells that depend on an unwritten "
-                "exercise then say so")
+GUARD_IMPORT = ("from maneuverlib.teach import selfcheck\n"
+                "selfcheck.install_cell_guard()  # a cell that needs an unwritten or failed exercise names it")
 
 
 class EditionError(ValueError):
@@ -110,10 +110,9 @@ def student_notebook(nb):
             cell.outputs, cell.execution_count = [], None
     head = [nbformat.v4.new_markdown_cell(EDITION_NOTE)]
     head[0].id = _new_id(nb)
-    if not any("maneuverlib.teach import selfcheck" in c.source for c in nb.cells if c.cell_type == "code"):
-        guard = nbformat.v4.new_code_cell(GUARD_IMPORT)
-        guard.id = _new_id(nb)
-        head.append(guard)
+    guard = nbformat.v4.new_code_cell(GUARD_IMPORT)
+    guard.id = _new_id(nb)
+    head.append(guard)
     nb.cells[:0] = head
     return nb, total
 

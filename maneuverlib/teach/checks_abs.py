@@ -23,10 +23,13 @@ MISTAKES = {  # name -> what the verdict says (the equation it is found in is ad
     "delta_deg": "delta used in degrees: the rudder angle arrives in rad, use it as it is",
     "delta_twice": "delta converted to radians a second time: it arrives in rad already",
     "vv_square": "v'^2 (or r'^2) where the model has v'|v'| (r'|r'|): that term must change sign with v' (r')",
+    "vvn_square": "v'^2 (eta - 1) where the model has v'|v'| (eta - 1) (Yvvn, Nvvn): it must change sign with v'",
     "loading_eta": "the propeller-loading terms (names ending in n) multiplied by eta instead of (eta - 1)",
     "no_loading_factor": "the propeller-loading terms (names ending in n) without their factor (eta - 1)",
-    "no_Ys": "Ys forgotten: the single-screw side force Ys (and Ysn (eta - 1)) belongs in Y'",
-    "no_Ns": "Ns forgotten: the single-screw yaw moment Ns (and Nsn (eta - 1)) belongs in N'",
+    "no_Ys": "Ys forgotten: the single-screw side force Ys belongs in Y' (a constant term)",
+    "no_Ysn": "Ysn forgotten: the single-screw term Ysn (eta - 1) belongs in Y'",
+    "no_Ns": "Ns forgotten: the single-screw yaw moment Ns belongs in N' (a constant term)",
+    "no_Nsn": "Nsn forgotten: the single-screw term Nsn (eta - 1) belongs in N'",
     "dr_no_abs": "Ydr delta r' (Ndr delta r') without |delta|: the term is Ydr |delta| r'",
     "two_sets": "only the coefficient sets 1 and 2: an astern command (eta < 0) needs set 3 for -1 <= eta < 0 "
                 "and set 4 for eta < -1",
@@ -75,18 +78,19 @@ def _prime(d, vp, rp, delta, eta, kinds):
         delta = math.radians(delta)
     e = eta if "loading_eta" in kinds else 1.0 if "no_loading_factor" in kinds else eta - 1.0
     sq_v = vp * vp if "vv_square" in kinds else vp * abs(vp)
+    sq_vn = vp * vp if "vvn_square" in kinds else vp * abs(vp)
     sq_r = rp * rp if "vv_square" in kinds else rp * abs(rp)
     dr = delta * rp if "dr_no_abs" in kinds else abs(delta) * rp
     yvr, nvr = (abs(vp) * rp, vp * abs(rp)) if "cross_flow_swapped" in kinds else (vp * abs(rp), abs(vp) * rp)
-    ys = 0.0 if "no_Ys" in kinds else 1.0
-    ns = 0.0 if "no_Ns" in kinds else 1.0
+    ys, ysn = (0.0 if f"no_{k}" in kinds else 1.0 for k in ("Ys", "Ysn"))
+    ns, nsn = (0.0 if f"no_{k}" in kinds else 1.0 for k in ("Ns", "Nsn"))
     i = _set(eta, next((k for k in kinds if k in ("one_set", "two_sets")), ""))
     x = (d.a[i] + d.b[i] * eta + d.c[i] * eta**2 + d.Xvr * vp * rp + d.Xvv * vp**2 + d.Xrr * rp**2
          + d.Xdd * delta**2 + d.Xvvn * vp**2 * e + d.Xddnn * delta**2 * e**2)
     y = (ys * d.Ys + d.Yv * vp + d.Yr * rp + d.Yvv * sq_v + d.Yvr * yvr + d.Yd * delta + d.Ydr * dr
-         + (ys * d.Ysn + d.Yvn * vp + d.Yrn * rp + d.Yvvn * sq_v + d.Ydn * delta) * e)
+         + (ysn * d.Ysn + d.Yvn * vp + d.Yrn * rp + d.Yvvn * sq_vn + d.Ydn * delta) * e)
     n = (ns * d.Ns + d.Nv * vp + d.Nr * rp + d.Nvv * sq_v + d.Nrr * sq_r + d.Nvr * nvr + d.Nd * delta
-         + d.Ndr * dr + (ns * d.Nsn + d.Nvn * vp + d.Nrn * rp + d.Nvvn * sq_v + d.Ndn * delta) * e)
+         + d.Ndr * dr + (nsn * d.Nsn + d.Nvn * vp + d.Nrn * rp + d.Nvvn * sq_vn + d.Ndn * delta) * e)
     return x, y, n
 
 

@@ -39,10 +39,14 @@ def free_fall_rhs(student):
          lambda t, s, m, rho, A, Cd, g: [s[1], -g - 2 * k(m, rho, A, Cd) * abs(s[1]) * s[1]]),
         ("the drag force is not divided by the mass",
          lambda t, s, m, rho, A, Cd, g: [s[1], -g - m * k(m, rho, A, Cd) * abs(s[1]) * s[1]]),
+        ("z used instead of zdot in the drag: the drag grows with the velocity, abs(zdot) * zdot",
+         lambda t, s, m, rho, A, Cd, g: [s[1], -g - k(m, rho, A, Cd) * abs(s[0]) * s[0]]),
+        ("linear drag: the drag grows with the square of the velocity, abs(zdot) * zdot, not with zdot",
+         lambda t, s, m, rho, A, Cd, g: [s[1], -g - k(m, rho, A, Cd) * s[1]]),
         ("the first component must be the velocity zdot (the derivative of z)",
          lambda t, s, m, rho, A, Cd, g: [s[0], -g - k(m, rho, A, Cd) * abs(s[1]) * s[1]]),
     ]
-    return compare("free_fall_rhs", student, balls.free_fall_rhs, _drop_cases(), mistakes,
+    return compare("free_fall_rhs", student, balls.free_fall_rhs, _drop_cases(), mistakes, modules=(balls,),
                     describe=lambda c: f"state [z, zdot] = {c[1].tolist()}")
 
 
@@ -79,7 +83,7 @@ def ball_path_rhs(student):
         ("gravity has the wrong sign (z is up, so gravity is -m g)", wrong(gravity=1.0)),
         ("the forces are not divided by the mass", wrong(per_mass=False)),
     ]
-    return compare("ball_path_rhs", student, balls.ball_path_rhs, _throw_cases(), mistakes,
+    return compare("ball_path_rhs", student, balls.ball_path_rhs, _throw_cases(), mistakes, modules=(balls,),
                     describe=lambda c: f"state [x, z, xdot, zdot] = {c[1].tolist()}")
 
 
@@ -123,7 +127,7 @@ def stability_index(student):
         ("the derivatives are paired wrongly: C = Yv Nr - Nv (Yr - m'), not Yv Nv - Nr (Yr - m')",
          lambda d, m: d.Yv * d.Nv - d.Nr * (d.Yr - m)),
     ]
-    return compare("stability_index", student, reference, cases, mistakes, rtol=1e-12, atol=0.0,
+    return compare("stability_index", student, reference, cases, mistakes, rtol=1e-12, atol=0.0, modules=(linear,),
                     describe=lambda c: f"m' = {c[1]}, Yv = {c[0].Yv}, Nv = {c[0].Nv}")
 
 
@@ -152,7 +156,7 @@ def path_drag(student):
         ("the projection is divided by u instead of the speed V = sqrt(u^2 + v^2)",
          lambda X, Y, u, v: -(X * u + Y * v) / u),
     ]
-    return compare("path_drag", student, reference, cases, mistakes,
+    return compare("path_drag", student, reference, cases, mistakes, modules=(sideslip,),
                     describe=lambda c: f"X, Y, u, v = {c}")
 
 
@@ -181,7 +185,7 @@ def path_drag_ratio(student):
         ("v = -u sin(beta) makes the drift angle atan2(-v, u) smaller than beta: use v = -u tan(beta)",
          lambda s, b, u: _ratio_with_sway(s, u, -u * math.sin(math.radians(b)))),
     ]
-    return compare("path_drag_ratio", student, reference, cases, mistakes, rtol=1e-9,
+    return compare("path_drag_ratio", student, reference, cases, mistakes, rtol=1e-9, modules=(sideslip,),
                     describe=lambda c: f"beta = {c[1]} deg, u = {c[2]:.3f} m/s")
 
 

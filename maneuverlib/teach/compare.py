@@ -19,6 +19,7 @@ import numpy as np
 from ..ship import DERIVATIVE_NAMES, Derivatives, Ship, modified
 
 PLACEHOLDER = "YOUR CODE HERE"  # the student edition's (and nbgrader's) mark of an unwritten answer
+BLANK = " is not written yet - "  # the verdict on a blank answer: "<name> is not written yet - <hint>."
 FAILED = {}  # exercise name -> the verdict of its latest failed check (the cell guard names it)
 
 
@@ -69,7 +70,7 @@ def blank_message(name, func=None, error=None):
     """Return the verdict on an unwritten answer: what to write, never a bare colon."""
     hint = (str(error) if error is not None else "") or (hint_of(func) if func is not None else "")
     hint = hint.strip() or "write the lines marked YOUR CODE HERE in its cell and run that cell again"
-    return f"{name} is not written yet - {hint.rstrip('.')}."
+    return f"{name}{BLANK}{hint.rstrip('.')}."
 
 
 def _library_names(func, module_names, seen):
@@ -90,7 +91,8 @@ def _library_names(func, module_names, seen):
     codes, names, strings = [func.__code__], set(), []
     while codes:
         code = codes.pop()
-        names.update(code.co_names)
+        names.update(code.co_names + code.co_freevars)
+        strings.extend(code.co_names)  # an import's module name is one of them
         for const in code.co_consts:
             if isinstance(const, types.CodeType):
                 codes.append(const)

@@ -13,7 +13,7 @@ shows an error:
 import ast
 import re
 
-from .compare import FAILED, PLACEHOLDER
+from .compare import BLANK, FAILED, PLACEHOLDER
 
 _PENDING = {}  # cell key -> the message of an exercise cell whose placeholder stopped it
 DEPENDENT = (NameError, KeyError, IndexError, AttributeError, TypeError, ValueError, AssertionError)
@@ -87,7 +87,9 @@ def _show(shell, etype, value, tb, tb_offset=None):
     if line:
         stb, etype, value = [f"NotImplementedError: {line}"], NotImplementedError, NotImplementedError(line)
     elif isinstance(value, AssertionError) and str(value) in FAILED.values():
-        stb = [f"AssertionError: {value}"]
+        if BLANK in str(value):  # the check of a blank answer: it stops as the placeholder would
+            etype, value = NotImplementedError, NotImplementedError(str(value))
+        stb = [f"{etype.__name__}: {value}"]
     else:
         _strip(shell, value)
         stb = shell.InteractiveTB.structured_traceback(etype, value, value.__traceback__, tb_offset=tb_offset)

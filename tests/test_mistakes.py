@@ -1,0 +1,111 @@
+"""Each usual mistake, injected into the course's own exercise code, fails its check with a verdict naming it.
+
+The exercise cell of the notebook (the solution key) is executed with one textual change - the
+mistake a student makes - after the cells it needs; the check must fail and its one-line message must
+name the mistake (and, for a whole abs_eom, only the equation that is wrong).
+"""
+import math
+from pathlib import Path
+
+import nbformat
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from maneuverlib.teach import selfcheck
+
+ROOT = Path(__file__).resolve().parent.parent / "notebooks"
+
+
+def _cell(notebook, defines):
+    """Return the source of the code cell of notebook that defines the function defines."""
+    nb = nbformat.read(ROOT / notebook, as_version=4)
+    return next(c.source for c in nb.cells if c.cell_type == "code" and f"def {defines}(" in c.source)
+
+
+def _namespace():
+    """Return the names the exercise cells use (the notebooks' set-up cells)."""
+    return {"math": math, "np": np, "solve_ivp": solve_ivp}
+
+
+def _with(notebook, defines, old, new, count=1, needs=()):
+    """Return the function defines of notebook with old replaced by new in its cell (the injected mistake)."""
+    ns = _namespace()
+    for notebook_, name in needs:
+        exec(_cell(notebook_, name), ns)
+    source = _cell(notebook, defines)
+    assert source.count(old) >= count, f"{old!r} is not in the cell of {defines}"
+    exec(source.replace(old, new), ns)
+    return ns[defines]
+
+
+NB04, NB01, NB06 = "04_nonlinear_abs_model.ipynb", "01_free_fall.ipynb", "06_circle_test.ipynb"
+PRIMES = ((NB04, "primes"),)
+RHS = PRIMES + ((NB04, "surge_rhs"), (NB04, "sway_rhs"), (NB04, "yaw_rhs"))
+D = "    vp, rp, eta, e = primes(u, v, r, ship, u_c)\n"
+
+EOM = RHS + ((NB04, "abs_eom"),)
+SWAPPED = ("return dx * math.cos(psi_e) + dy * math.sin(psi_e), abs(-dx * math.sin(psi_e) + dy * math.cos(psi_e))",
+           "return abs(-dx * math.sin(psi_e) + dy * math.cos(psi_e)), dx * math.cos(psi_e) + dy * math.sin(psi_e)")
+ACROSS = "return abs(-(x_180 - x_e) * math.sin(psi_e) + (y_180 - y_e) * math.cos(psi_e))"
+ALL_SETS = "i = 0 if eta >= 2 else 1 if eta >= 0 else 2 if eta >= -1 else 3"
+
+# name -> (check, (notebook, function, old, new, count, cells it needs), words the verdict must hold)
+MISTAKES = {
+    "delta in degrees": (selfcheck.sway_rhs, (NB04, "sway_rhs", D, D + "    delta = math.degrees(delta)\n", 1, PRIMES),
+                         "delta used in degrees"),
+    "delta converted twice": (selfcheck.yaw_rhs, (NB04, "yaw_rhs", D, D + "    delta = math.radians(delta)\n", 1,
+                                                  PRIMES), "a second time"),
+    "psi in degrees": (selfcheck.vlcc_rhs, (NB04, "vlcc_rhs", "(psi)", "(math.degrees(psi))", 4, EOM),
+                       "psi used in degrees"),
+    "psi converted twice": (selfcheck.vlcc_rhs, (NB04, "vlcc_rhs", "(psi)", "(math.radians(psi))", 4, EOM),
+                            "psi converted to radians a second time"),
+    "v'^2 instead of v'|v'|": (selfcheck.sway_rhs, (NB04, "sway_rhs", "d.Yvv * vp * abs(vp)", "d.Yvv * vp**2", 1,
+                                                    PRIMES), "v'^2"),
+    "loading terms times eta": (selfcheck.yaw_rhs, (NB04, "yaw_rhs", ") * e)", ") * eta)", 1, PRIMES),
+                                "multiplied by eta instead of (eta - 1)"),
+    "Ys forgotten": (selfcheck.sway_rhs, (NB04, "sway_rhs", "d.Ys + ", "", 1, PRIMES), "Ys forgotten"),
+    "m v r in sway": (selfcheck.sway_rhs, (NB04, "sway_rhs", "- ship.mass_kg * u * r", "+ ship.mass_kg * v * r", 1,
+                                           PRIMES), "m v r put in sway"),
+    "-m u r in yaw": (selfcheck.yaw_rhs, (NB04, "yaw_rhs", "ship.L_m**3 * u**2\n",
+                                          "ship.L_m**3 * u**2 - ship.mass_kg * u * r\n", 1, PRIMES),
+                      "-m u r put in yaw"),
+    "Ydr delta r' without |delta|": (selfcheck.sway_rhs, (NB04, "sway_rhs", "d.Ydr * abs(delta) * rp",
+                                                          "d.Ydr * delta * rp", 1, PRIMES), "without |delta|"),
+    "surge with sets 1-2 only": (selfcheck.surge_rhs, (NB04, "surge_rhs", ALL_SETS, "i = 0 if eta >= 2 else 1", 1,
+                                                       PRIMES), "only the coefficient sets 1 and 2"),
+    "z instead of zdot": (selfcheck.free_fall_rhs, (NB01, "free_fall_rhs", "abs(zdot) * zdot", "abs(z) * z", 1, ()),
+                          "z used instead of zdot"),
+    "linear drag": (selfcheck.free_fall_rhs, (NB01, "free_fall_rhs", "abs(zdot) * zdot", "zdot", 1, ()), "linear drag"),
+    "swapped outputs": (selfcheck.advance_and_transfer, (NB06, "advance_and_transfer", *SWAPPED, 1, ()),
+                        "outputs are swapped"),
+    "straight-line distance": (selfcheck.tactical_diameter, (NB06, "tactical_diameter", ACROSS,
+                                                             "return math.hypot(x_180 - x_e, y_180 - y_e)", 1, ()),
+                               "straight-line distance"),
+}
+
+
+@pytest.mark.parametrize("name", MISTAKES)
+def test_an_injected_mistake_fails_its_check_with_a_verdict_naming_it(name):
+    check, (notebook, function, old, new, count, needs), words = MISTAKES[name]
+    verdict = check(_with(notebook, function, old, new, count, needs))
+    assert not verdict, f"{name} passed its check"
+    assert words in verdict.message, verdict.message
+    assert "\n" not in verdict.message
+
+
+def test_the_exercise_cells_as_written_pass_their_checks():
+    assert selfcheck.sway_rhs(_with(NB04, "sway_rhs", "", "", needs=PRIMES))
+    assert selfcheck.surge_rhs(_with(NB04, "surge_rhs", "", "", needs=PRIMES))
+
+
+def test_a_whole_abs_eom_with_only_the_surge_wrong_names_only_the_surge():
+    surge = (NB04, "surge_rhs")
+    ns = _namespace()
+    for notebook, fn in PRIMES + ((NB04, "sway_rhs"), (NB04, "yaw_rhs")):
+        exec(_cell(notebook, fn), ns)
+    exec(_cell(*surge).replace(" + ship.mass_kg * v * r", ""), ns)
+    exec(_cell(NB04, "abs_eom"), ns)
+    verdict = selfcheck.abs_eom(ns["abs_eom"])
+    assert not verdict
+    assert verdict.message == "abs_eom: looks like m v r (surge) is missing.", verdict.message
