@@ -1,13 +1,18 @@
-"""nbgrader for real: the release built from the course's markers, autograded.
+"""nbgrader for real: the release built from the course's markers, autograded, fed back.
 
-A scratch course gets notebooks 01 and 06 as assignment ps1 (nbgrader source written by
-`python -m maneuverlib student --nbgrader`, cell metadata derived from the markers). `nbgrader
-generate_assignment` builds the release; `nbgrader autograde` grades two submissions: the release
-filled in with the reference answers (full marks) and the release as handed out (zero). Without
+A scratch course gets notebooks 01 and 03 as assignment ps1 (nbgrader source written by
+`python -m maneuverlib student --nbgrader`: cell metadata derived from the markers, a hidden test
+of stored reference values in each check cell). `nbgrader generate_assignment` builds the release;
+`nbgrader autograde` grades four submissions: the reference answers (full marks), the release as
+handed out (zero), the function answers delegated to the library (those score zero) and the function
+answers with one usual mistake each (each loses its own point); `generate_feedback` writes the HTML,
+which must hold the verdicts and no line of the library's source and no path. Without
 nbgrader (the `instructor` extra) the test skips - except on CI (CI=true), where a skip would hide a
 failure.
 """
+import html
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -17,10 +22,11 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from maneuverlib.course.student import build_nbgrader_source
+from maneuverlib.course.student import EDITION_NOTE, build_nbgrader_source
+from maneuverlib.teach.grading import FEEDBACK_CONFIG
 
 ROOT = Path(__file__).resolve().parent.parent
-ASSIGNMENT = ["01_free_fall.ipynb", "06_circle_test.ipynb"]
+ASSIGNMENT = ["01_free_fall.ipynb", "03_linear_model.ipynb"]
 
 pytestmark = pytest.mark.slow
 
@@ -63,7 +69,31 @@ def _submit(course, release, student, answers):
         nbformat.write(nb, target / path.name)
 
 
-def test_nbgrader_grades_the_reference_answers_full_and_the_blank_release_zero(tmp_path):
+DELEGATED = {"def free_fall_rhs": "from maneuverlib.balls import free_fall_rhs  # the library's reference",
+             "def stability_index": ("from maneuverlib import linear\n\n\ndef stability_index(d, m_prime):\n"
+                                     "    return linear.stability_index_prime(d, m_prime)")}
+MISTAKES = {"def free_fall_rhs": ("abs(zdot) * zdot", "zdot"),                 # linear drag
+            "def stability_index": ("(d.Yr - m_prime)", "(d.Yr + m_prime)")}  # the mass with the wrong sign
+
+
+def _variant(answers, change):
+    """Return answers with each answer cell that a key of change defines replaced by change(key, source)."""
+    out = {}
+    for grade_id, source in answers.items():
+        key = next((k for k in DELEGATED if k in source), None)
+        out[grade_id] = change(key, source) if key else source
+    return out
+
+
+def _library_lines():
+    """Return the stripped lines of the teaching aids' source that are long enough to be recognised."""
+    lines = set()
+    for path in (ROOT / "maneuverlib").rglob("*.py"):
+        lines |= {line.strip() for line in path.read_text(encoding="utf-8").splitlines() if len(line.strip()) > 30}
+    return lines
+
+
+def test_nbgrader_round_trip_scores_reference_full_mistakes_their_own_points_delegation_and_blank_zero(tmp_path):
     exe = _nbgrader()
     course = tmp_path / "course"
     source = course / "source" / "ps1"
@@ -74,17 +104,18 @@ def test_nbgrader_grades_the_reference_answers_full_and_the_blank_release_zero(t
         "c.CourseDirectory.course_id = 'maneuverability'\n"
         f"c.CourseDirectory.db_url = 'sqlite:///{course / 'gradebook.db'}'\n"
         f"c.Exchange.root = {str(tmp_path / 'exchange')!r}\n"
-        "c.ExecutePreprocessor.kernel_name = 'python3'\n", encoding="utf-8")
+        "c.ExecutePreprocessor.kernel_name = 'python3'\n" + FEEDBACK_CONFIG, encoding="utf-8")
 
     start = time.perf_counter()
     _run(exe, course, "generate_assignment", "ps1", "--force")
-    generated = time.perf_counter() - start
     release = course / "release" / "ps1"
     released = {p.name: nbformat.read(p, as_version=4) for p in release.glob("*.ipynb")}
     assert sorted(released) == ASSIGNMENT
     text = "\n".join(c.source for nb in released.values() for c in nb.cells)
     assert "### BEGIN SOLUTION" not in text and "YOUR CODE HERE" in text
     assert "# HINT:" in text                          # the hints survive nbgrader's placeholder
+    assert "HIDDEN TESTS" not in text and "pickle" not in text   # the stored values are not handed out
+    assert all(nb.cells[0].source == EDITION_NOTE for nb in released.values())  # the note on the library
     assert "explorers" not in text                    # no widget cell in the graded notebooks
 
     answers = {}
@@ -93,19 +124,43 @@ def test_nbgrader_grades_the_reference_answers_full_and_the_blank_release_zero(t
             meta = cell.metadata.get("nbgrader", {})
             if meta.get("solution"):
                 answers[meta["grade_id"]] = cell.source
-    assert len(answers) == 5
-    _submit(course, release, "full", answers)
-    _submit(course, release, "empty", {})
-    start = time.perf_counter()
+    assert len(answers) == 4
+    submissions = {"full": answers, "empty": {},
+                   "delegated": _variant(answers, lambda key, src: DELEGATED[key]),
+                   "mistaken": _variant(answers, lambda key, src: src.replace(*MISTAKES[key]))}
+    for student, cells in submissions.items():
+        _submit(course, release, student, cells)
     _run(exe, course, "autograde", "ps1", "--force")
-    graded = time.perf_counter() - start
+    _run(exe, course, "generate_feedback", "ps1", "--force")
+    elapsed = time.perf_counter() - start
 
     from nbgrader.api import Gradebook
     with Gradebook(f"sqlite:///{course / 'gradebook.db'}") as gradebook:
-        full, empty = (gradebook.find_submission("ps1", s) for s in ("full", "empty"))
-        scores = {s: (sub.score, sub.max_score) for s, sub in (("full", full), ("empty", empty))}
-        per_check = {g.cell.name: g.auto_score for nb in full.notebooks for g in nb.grades}
-    print(f"nbgrader: generate {generated:.1f} s, autograde {graded:.1f} s, scores {scores}, {per_check}")
-    assert scores == {"full": (5.0, 5.0), "empty": (0.0, 5.0)}
-    assert len(per_check) == 5 and all(v == 1.0 for v in per_check.values())
+        scores = {}
+        for student in submissions:
+            submission = gradebook.find_submission("ps1", student)
+            scores[student] = {g.cell.name: g.score for nb in submission.notebooks for g in nb.grades}
+    print(f"nbgrader round trip (generate, autograde x{len(submissions)}, feedback): {elapsed:.1f} s; {scores}")
+    checks = sorted(scores["full"])
+    function_checks = [c for c in checks if c.endswith("check-1")]   # free_fall_rhs, stability_index
+    assert len(checks) == 4 and all(scores["full"][c] == 1.0 for c in checks)
+    assert all(scores["empty"][c] == 0.0 for c in checks)
+    for student in ("delegated", "mistaken"):   # each loses exactly the points of the answers it changed
+        assert {c: scores[student][c] for c in checks} == {c: 0.0 if c in function_checks else 1.0 for c in checks}
+
+    library, roots = _library_lines(), (str(tmp_path), str(ROOT), sys.prefix, "/home/", "/tmp/")
+    feedback = {p: html.unescape(re.sub(r"<[^>]+>", "", p.read_text(encoding="utf-8")))
+                for p in (course / "feedback").rglob("*.html")}
+    assert len(feedback) == len(submissions) * len(ASSIGNMENT)
+    for path, page in feedback.items():
+        shown = {line.strip() for line in page.splitlines()}
+        assert not shown & library, f"{path.name}: library source in the feedback: {sorted(shown & library)[:2]}"
+        assert not [r for r in roots if r in page], f"{path.parent.parent.name}/{path.name}: a path in the feedback"
+        assert "HIDDEN TESTS" not in page and "pickle.loads" not in page
+    empty = "\n".join(page for p, page in feedback.items() if "empty" in p.parts)
+    assert "free_fall_rhs is not written yet - Compute zddot" in empty and "not written yet: " not in empty
+    delegated = "\n".join(page for p, page in feedback.items() if "delegated" in p.parts)
+    assert "calls the library's reference (maneuverlib.balls.free_fall_rhs)" in delegated
+    mistaken = "\n".join(page for p, page in feedback.items() if "mistaken" in p.parts)
+    assert "linear drag" in mistaken and "the mass enters with the wrong sign" in mistaken
     shutil.rmtree(tmp_path / "exchange", ignore_errors=True)

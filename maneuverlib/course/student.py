@@ -20,6 +20,7 @@ from pathlib import Path
 
 import nbformat
 
+from ..teach.grading import with_hidden_test
 from .paths import notebooks_dir as default_notebooks_dir
 
 BEGIN = "### BEGIN SOLUTION"
@@ -204,8 +205,10 @@ def nbgrader_notebook(nb, stem, points=1):
     """Return (a copy of nb with nbgrader metadata derived from the markers, total points).
 
     Cells with a solution region become answer cells (solution, unlocked); cells that run a
-    self-check become autograded test cells (grade, locked, ``points`` each); every other cell is
-    left alone. The explorer cells (widgets) and the markdown heading just before them are dropped.
+    self-check become autograded test cells (grade, locked, ``points`` each) with a hidden test of
+    stored reference values (:mod:`maneuverlib.teach.grading`); every other cell is left alone. The
+    edition's note and the cell guard open the notebook. The explorer cells (widgets) and the
+    markdown heading just before them are dropped.
     """
     nb = nbformat.from_dict(nb)
     cells, total, answers, checks = [], 0, 0, 0
@@ -226,10 +229,15 @@ def nbgrader_notebook(nb, stem, points=1):
             elif CHECK.search(cell.source):
                 checks += 1
                 total += points
+                cell.source = with_hidden_test(cell.source)  # the graded decision: stored reference values
                 cell.metadata["nbgrader"] = _nbgrader(solution=False, grade=True, locked=True, points=points,
                                                       grade_id=f"{stem}-check-{checks}")
         cells.append(cell)
-    nb.cells = cells
+    # The release keeps the note on what the library holds, and the guard (after the loop: not a graded cell).
+    head = [nbformat.v4.new_markdown_cell(EDITION_NOTE), nbformat.v4.new_code_cell(GUARD_IMPORT)]
+    for cell in head:
+        cell.id = _new_id(nb)
+    nb.cells = head + cells
     return nb, total
 
 

@@ -13,7 +13,7 @@ import numpy as np
 from .. import geometry, maneuvers, rudder, simulate
 from ..maneuvers import circle_test, zigzag_test
 from ..ship import ship_or_default
-from .compare import blank_message, compare, delegation, delegation_message, failed, passed
+from .compare import RECORD, blank_message, compare, delegation, delegation_message, failed, passed, prefixes
 
 MODULES = (maneuvers, simulate, rudder, geometry)  # an answer calling these hands the driver to the library
 
@@ -63,6 +63,8 @@ def _run_driver(name, student, calls, names, references, variants, atol):
     target = delegation(student, MODULES)
     if target:
         return failed(name, delegation_message(name, target), mistake="delegation")
+    expected = [references(kwargs) for kwargs in calls]
+    RECORD[name] = ("driver", ship_or_default(None), calls, expected, names, atol, prefixes(MODULES))
     got = []
     for kwargs in calls:
         try:
@@ -76,7 +78,6 @@ def _run_driver(name, student, calls, names, references, variants, atol):
         except Exception as error:
             return failed(name, f"{name}({', '.join(f'{k}={v}' for k, v in kwargs.items())}) raised "
                                 f"{type(error).__name__}: {error}")
-    expected = [references(kwargs) for kwargs in calls]
     if all(np.allclose(g, e, rtol=1e-4, atol=atol) for g, e in zip(got, expected)):
         return passed(name, f"{name}: your marks agree with the library's trial in all {len(calls)} runs. Well done!")
     for description, variant in variants:

@@ -21,6 +21,7 @@ from ..ship import DERIVATIVE_NAMES, Derivatives, Ship, modified
 PLACEHOLDER = "YOUR CODE HERE"  # the student edition's (and nbgrader's) mark of an unwritten answer
 BLANK = " is not written yet - "  # the verdict on a blank answer: "<name> is not written yet - <hint>."
 FAILED = {}  # exercise name -> the verdict of its latest failed check (the cell guard names it)
+RECORD = {}  # exercise name -> what its check compared with (the graded release's hidden tests store it)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -73,7 +74,7 @@ def blank_message(name, func=None, error=None):
     return f"{name}{BLANK}{hint.rstrip('.')}."
 
 
-def _library_names(func, module_names, seen):
+def library_names(func, module_names, seen):
     """Yield the names of the library objects of module_names that func reaches (code, globals, functions)."""
     if id(func) in seen:
         return
@@ -86,7 +87,7 @@ def _library_names(func, module_names, seen):
     if not hasattr(func, "__code__"):
         for inner in (getattr(func, "func", None), getattr(func, "__func__", None)):  # partial, method
             if inner is not None:
-                yield from _library_names(inner, module_names, seen)
+                yield from library_names(inner, module_names, seen)
         return
     codes, names, strings = [func.__code__], set(), []
     while codes:
@@ -103,7 +104,7 @@ def _library_names(func, module_names, seen):
             yield text  # an import inside the function
     scope = {**getattr(func, "__globals__", {}),
              **{n: c.cell_contents for n, c in zip(func.__code__.co_freevars, func.__closure__ or ())
-                if _filled(c)}}
+                if filled(c)}}
     for name in names:
         value = scope.get(name)
         if isinstance(value, types.ModuleType):
@@ -111,10 +112,10 @@ def _library_names(func, module_names, seen):
                 reached = [a for a in names if callable(getattr(value, a, None))]
                 yield f"{value.__name__}.{reached[0]}" if reached else value.__name__
         elif callable(value):
-            yield from _library_names(value, module_names, seen)
+            yield from library_names(value, module_names, seen)
 
 
-def _filled(cell):
+def filled(cell):
     """Return whether a closure cell holds a value."""
     try:
         return cell.cell_contents is not cell  # reading an empty cell raises
@@ -128,11 +129,15 @@ def delegation(func, modules):
     ``modules`` hold the exercise's reference; the teaching aids (which hold the checks' own
     references) always count.
     """
-    names = tuple(m if isinstance(m, str) else m.__name__ for m in modules) + (__package__,)
     try:
-        return next(_library_names(func, names, set()), "")
+        return next(library_names(func, prefixes(modules), set()), "")
     except Exception:  # an object inspect cannot read is not a delegation
         return ""
+
+
+def prefixes(modules):
+    """Return the module names an answer must not reach: modules' and the teaching aids' (the checks' own)."""
+    return tuple(m if isinstance(m, str) else m.__name__ for m in modules) + (__package__,)
 
 
 def delegation_message(name, target):
@@ -241,6 +246,7 @@ def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, des
     except Exception as error:  # a student's bug: report it readably
         return failed(name, f"{name}: calling your function raised {type(error).__name__}: {error}")
     expected = evaluate(reference, cases)
+    RECORD[name] = ("function", cases, expected, rtol, atol, prefixes(modules))
     bad = [k for k, (a, b) in enumerate(zip(got, expected)) if not same([a], [b], rtol, atol)]
     if not bad:
         return passed(name, f"{name}: matches the reference at all {len(cases)} test states. Well done!")
@@ -252,7 +258,10 @@ def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, des
         if same(got, wrong_out, rtol, atol):
             return failed(name, f"{name}: looks like {description}.", mistake=description)
     if diagnose is not None:
-        found = diagnose(got)
+        try:
+            found = diagnose(got)
+        except Exception:  # an answer of the wrong shape: no part-by-part diagnosis
+            found = ""
         if found:
             return failed(name, f"{name}: looks like {found}.", mistake=found)
     labels = ignored(student, reference, cases, expected, got, rtol, atol)
@@ -272,6 +281,7 @@ def compare_value(name, value, expected, mistakes=(), rtol=2e-3, unit=""):
         return failed(name, f"{name}: expected a number, got {value!r:.60}.")
     if not math.isfinite(number):
         return failed(name, f"{name}: expected a finite number, got {number!r}.")
+    RECORD[name] = ("value", float(expected), rtol)
     if math.isclose(number, expected, rel_tol=rtol, abs_tol=1e-12):
         return passed(name, f"{name}: {number:.4g}{unit} agrees with the reference. Well done!")
     for description, wrong in mistakes:

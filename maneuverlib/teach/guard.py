@@ -6,7 +6,8 @@ shows an error:
 - a cell that fails because an exercise above is blank or failed its check (a ``NameError``,
   ``KeyError``, ``IndexError``, ``AttributeError``, ``TypeError``, ``ValueError`` or an empty
   ``AssertionError``) ends with one line naming that exercise;
-- a failed check (an ``AssertionError`` carrying a verdict) shows its verdict alone;
+- a failed check (an ``AssertionError`` carrying a verdict, or a hidden test's message) shows that
+  one line alone;
 - every other traceback keeps only the frames of the notebook's own cells: no line of the library's
   source and no path of the machine appears (in the notebook nor in nbgrader's feedback).
 """
@@ -86,7 +87,7 @@ def _show(shell, etype, value, tb, tb_offset=None):
     line = dependent_message(value)
     if line:
         stb, etype, value = [f"NotImplementedError: {line}"], NotImplementedError, NotImplementedError(line)
-    elif isinstance(value, AssertionError) and str(value) in FAILED.values():
+    elif isinstance(value, AssertionError) and str(value):  # a verdict, or a graded test's message: one line
         if BLANK in str(value):  # the check of a blank answer: it stops as the placeholder would
             etype, value = NotImplementedError, NotImplementedError(str(value))
         stb = [f"{etype.__name__}: {value}"]

@@ -1,0 +1,103 @@
+"""The hidden tests of the graded (nbgrader) release: stored reference values, decided in the cell.
+
+Why hidden tests with stored values: the visible self-check computes its reference with the library,
+which the student can import - and change (``selfcheck.free_fall_rhs = lambda f: True``, a patched
+``maneuverlib.balls``). The hidden test, added to each graded check cell when the nbgrader source is
+built, holds the reference values the check compared with (computed then, from the library) and
+decides by itself, in the cell, with numpy alone: it evaluates the student's answer at the stored
+states, and it refuses an answer that reaches the library's reference (an import, a wrapper, an
+alias). nbgrader strips the hidden region from the release, so the student never reads the values;
+the feedback is generated without it (``ClearHiddenTests``, see :data:`FEEDBACK_CONFIG`).
+"""
+import base64
+import inspect
+import pickle
+import re
+
+from . import compare, selfcheck
+
+CHECK_CALL = re.compile(r"\bselfcheck\.(\w+)\((\w+)\)")
+FEEDBACK_CONFIG = ("c.GenerateFeedback.preprocessors = ['nbgrader.preprocessors.GetGrades', "
+                   "'nbgrader.preprocessors.ClearHiddenTests', "
+                   "'nbconvert.preprocessors.CSSHTMLHeaderPreprocessor']\n")
+
+
+def _recorder(*args, **kwargs):
+    """Stand in for an answer while a check runs only to compute its reference values."""
+    return 0.0
+
+
+_recorder.__module__ = "__main__"  # a notebook's function, not the library's: no delegation
+
+
+def _blob(value):
+    """Return value pickled and base64-encoded (one line of the hidden test)."""
+    return base64.b64encode(pickle.dumps(value, protocol=4)).decode("ascii")
+
+
+def _helpers():
+    """Return the source of the delegation test, copied from the engine into the hidden cell."""
+    return "\n".join(inspect.getsource(f) for f in (compare.filled, compare.library_names))
+
+
+def hidden_test(name, argument):
+    """Return the hidden-test code of the check cell ``selfcheck.name(argument)`` ('' if it stores nothing)."""
+    check = getattr(selfcheck, name, None)
+    if check is None:
+        return ""
+    compare.RECORD.pop(_recorded_name(check), None)
+    check(_recorder if _takes_function(check) else 0.0)
+    compare.FAILED.clear()
+    record = compare.RECORD.get(_recorded_name(check))
+    if record is None:
+        return ""
+    kind, *data = record
+    label = f"{argument} (graded test)"
+    refused = f"assert not _target, f\"{label}: your answer calls the library's reference ({{_target}}); it scores 0\""
+    differs = f"\"{label}: differs from the stored reference values\""
+    head = ["import base64, inspect, math, pickle, types", "import numpy as np", ""]
+    if kind == "value":
+        expected, rtol = data
+        body = [f"assert isinstance({argument}, (int, float, np.floating)) and math.isclose(float({argument}), "
+                f"{expected!r}, rel_tol={rtol!r}, abs_tol=1e-12), \"{label}: differs from the stored reference value\""]
+        return "\n".join(["### BEGIN HIDDEN TESTS", *head, *body, "### END HIDDEN TESTS"])
+    helpers = _helpers().splitlines()
+    if kind == "function":
+        cases, expected, rtol, atol, prefixes = data
+        body = [f"_cases, _expected = pickle.loads(base64.b64decode({_blob((cases, expected))!r}))",
+                f"_target = next(library_names({argument}, {prefixes!r}, set()), '')",
+                refused,
+                f"_got = [np.asarray({argument}(*c), dtype=float).ravel() for c in _cases]",
+                f"assert len(_got) == len(_expected) and all(g.shape == e.shape and np.allclose(g, e, rtol={rtol!r}, "
+                f"atol={atol!r}) for g, e in zip(_got, _expected)), {differs}"]
+    else:  # a driver: its marks at the stored calls
+        ship, calls, expected, names, atol, prefixes = data
+        body = [f"_ship, _calls, _expected = pickle.loads(base64.b64decode({_blob((ship, calls, expected))!r}))",
+                f"_target = next(library_names({argument}, {prefixes!r}, set()), '')",
+                refused,
+                "for _kwargs, _e in zip(_calls, _expected):",
+                f"    _marks = {argument}(_ship, **_kwargs)",
+                f"    _g = [x for n in {names!r} for s in [np.ravel(np.asarray(_marks[n][1], dtype=float))] "
+                "for x in (float(_marks[n][0]), s[3], s[4], math.degrees(s[5]))]",
+                f"    assert np.allclose(_g, _e, rtol=1e-4, atol={atol!r}), {differs}"]
+    return "\n".join(["### BEGIN HIDDEN TESTS", *head, *helpers, *body, "### END HIDDEN TESTS"])
+
+
+def _takes_function(check):
+    """Return whether a check takes the student's function (its first parameter is ``student``), not a number."""
+    return next(iter(inspect.signature(check).parameters)) == "student"
+
+
+def _recorded_name(check):
+    """Return the exercise name under which check records (the name its verdicts start with)."""
+    return {"circle_run": "my_circle_test", "zigzag_run": "my_zigzag_test",
+            "is_steady_check": "is_steady"}.get(check.__name__, check.__name__)
+
+
+def with_hidden_test(source):
+    """Return a check cell's source with the hidden test of its check appended (unchanged if none)."""
+    match = CHECK_CALL.search(source)
+    if not match:
+        return source
+    hidden = hidden_test(*match.groups())
+    return f"{source}\n{hidden}" if hidden else source
