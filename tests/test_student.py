@@ -103,18 +103,19 @@ def test_student_edition_holds_no_solution_line(edition, path):
 def test_student_notebook_stops_at_its_first_exercise(edition, path):
     nb = nbformat.read(edition[path.name], as_version=4)
     first = next(k for k, c in enumerate(nb.cells) if c.cell_type == "code" and "YOUR CODE HERE" in c.source)
-    with pytest.raises(CellExecutionError) as failure:
+    with pytest.raises(CellExecutionError):
         run(nb)
-    assert failure.value.ename == "NotImplementedError"
-    assert placeholder_messages(nb)[0] in failure.value.evalue    # the first blank's hint
+    # What the student reads (the cell's error output, as the cell guard shows it): the first blank's hint.
+    (shown,) = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
+    assert shown.ename == "NotImplementedError"
+    assert placeholder_messages(nb)[0] in shown.evalue
     ran = [k for k, c in enumerate(nb.cells) if c.cell_type == "code" and c.execution_count is not None]
     # A blank number stops its own cell; a blank function stops the next code cell, which calls it.
     after = next(k for k, c in enumerate(nb.cells) if k > first and c.cell_type == "code")
     assert max(ran) in (first, after), f"stopped at cell {max(ran)}, first exercise is cell {first}"
 
 
-@pytest.mark.parametrize("name", ["01_free_fall.ipynb", "02_ball_path.ipynb", "04_nonlinear_abs_model.ipynb",
-                                  "m2_own_problem.ipynb"])
+@pytest.mark.parametrize("name", ["01_free_fall.ipynb", "02_ball_path.ipynb", "04_nonlinear_abs_model.ipynb"])
 def test_cell_by_cell_past_a_blank_every_dependent_cell_gives_the_placeholders_message(edition, name):
     nb = run(nbformat.read(edition[name], as_version=4), allow_errors=True)
     failed, messages = errors(nb), placeholder_messages(nb)
@@ -232,3 +233,11 @@ def test_nbgrader_metadata_is_derived_from_the_markers():
         assert "assert verdict, verdict.message" in cell.source and meta.locked and meta.points == 1
     assert len({c.metadata.nbgrader.grade_id for c in graded}) == len(graded)
     assert not any("explorers" in c.source for c in nb.cells)          # no widgets in a graded notebook
+
+
+def test_m2s_worked_example_runs_in_the_edition_and_only_the_students_own_cell_is_blank(edition):
+    nb = run(nbformat.read(edition["m2_own_problem.ipynb"], as_version=4), allow_errors=True)
+    failed = errors(nb)
+    assert len(failed) == 1, {k: e.evalue for k, e in failed.items()}
+    (k,) = failed
+    assert "YOUR CODE HERE" in nb.cells[k].source and "def kick_rhs" not in nb.cells[k].source
