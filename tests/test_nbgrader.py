@@ -148,7 +148,12 @@ def test_nbgrader_round_trip_scores_reference_full_mistakes_their_own_points_del
     for student in ("delegated", "mistaken"):   # each loses exactly the points of the answers it changed
         assert {c: scores[student][c] for c in checks} == {c: 0.0 if c in function_checks else 1.0 for c in checks}
 
-    library, roots = _library_lines(), (str(tmp_path), str(ROOT), sys.prefix, "/home/", "/tmp/")
+    # A library line that is also a line of the notebooks (or of an answer) may be shown: it is the student's.
+    ours = {line.strip() for path in source.glob("*.ipynb") for c in nbformat.read(path, as_version=4).cells
+            for line in re.sub(r"### BEGIN HIDDEN TESTS.*?### END HIDDEN TESTS", "", c.source, flags=re.S).splitlines()
+            } | {line.strip() for cells in submissions.values()
+                                                  for text in cells.values() for line in text.splitlines()}
+    library, roots = _library_lines() - ours, (str(tmp_path), str(ROOT), sys.prefix, "/home/", "/tmp/")
     feedback = {p: html.unescape(re.sub(r"<[^>]+>", "", p.read_text(encoding="utf-8")))
                 for p in (course / "feedback").rglob("*.html")}
     assert len(feedback) == len(submissions) * len(ASSIGNMENT)
