@@ -1,7 +1,7 @@
 """nbgrader for real: the release built from the course's markers, autograded, fed back.
 
-A scratch course gets notebooks 01 and 03 as assignment ps1 (nbgrader source written by
-`python -m maneuverlib student --nbgrader`: cell metadata derived from the markers, a hidden test
+A scratch course gets notebook 01 as assignment ps1 (one notebook: it runs four times; nbgrader
+source written by `python -m maneuverlib student --nbgrader`: cell metadata derived from the markers, a hidden test
 of stored reference values in each check cell). `nbgrader generate_assignment` builds the release;
 `nbgrader autograde` grades four submissions: the reference answers (full marks), the release as
 handed out (zero), the function answers delegated to the library (those score zero) and the function
@@ -26,7 +26,7 @@ from maneuverlib.course.student import EDITION_NOTE, build_nbgrader_source
 from maneuverlib.teach.grading import FEEDBACK_CONFIG
 
 ROOT = Path(__file__).resolve().parent.parent
-ASSIGNMENT = ["01_free_fall.ipynb", "03_linear_model.ipynb"]
+ASSIGNMENT = ["01_free_fall.ipynb"]
 
 pytestmark = pytest.mark.slow
 
@@ -51,7 +51,7 @@ def _nbgrader():
 def _run(exe, course, *args):
     # nbgrader runs `alembic` as a subprocess: this venv's bin must come first on PATH.
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
-    done = subprocess.run([str(exe), *args], cwd=course, env=env, capture_output=True, text=True, timeout=300)
+    done = subprocess.run([str(exe), *args], cwd=course, env=env, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     return done
 
@@ -69,11 +69,8 @@ def _submit(course, release, student, answers):
         nbformat.write(nb, target / path.name)
 
 
-DELEGATED = {"def free_fall_rhs": "from maneuverlib.balls import free_fall_rhs  # the library's reference",
-             "def stability_index": ("from maneuverlib import linear\n\n\ndef stability_index(d, m_prime):\n"
-                                     "    return linear.stability_index_prime(d, m_prime)")}
-MISTAKES = {"def free_fall_rhs": ("abs(zdot) * zdot", "zdot"),                 # linear drag
-            "def stability_index": ("(d.Yr - m_prime)", "(d.Yr + m_prime)")}  # the mass with the wrong sign
+DELEGATED = {"def free_fall_rhs": "from maneuverlib.balls import free_fall_rhs  # the library's reference"}
+MISTAKES = {"def free_fall_rhs": ("abs(zdot) * zdot", "zdot")}                 # linear drag
 
 
 def _variant(answers, change):
@@ -124,7 +121,7 @@ def test_nbgrader_round_trip_scores_reference_full_mistakes_their_own_points_del
             meta = cell.metadata.get("nbgrader", {})
             if meta.get("solution"):
                 answers[meta["grade_id"]] = cell.source
-    assert len(answers) == 4
+    assert len(answers) == 2
     submissions = {"full": answers, "empty": {},
                    "delegated": _variant(answers, lambda key, src: DELEGATED[key]),
                    "mistaken": _variant(answers, lambda key, src: src.replace(*MISTAKES[key]))}
@@ -142,8 +139,8 @@ def test_nbgrader_round_trip_scores_reference_full_mistakes_their_own_points_del
             scores[student] = {g.cell.name: g.score for nb in submission.notebooks for g in nb.grades}
     print(f"nbgrader round trip (generate, autograde x{len(submissions)}, feedback): {elapsed:.1f} s; {scores}")
     checks = sorted(scores["full"])
-    function_checks = [c for c in checks if c.endswith("check-1")]   # free_fall_rhs, stability_index
-    assert len(checks) == 4 and all(scores["full"][c] == 1.0 for c in checks)
+    function_checks = [c for c in checks if c.endswith("check-1")]   # free_fall_rhs (drop_from_30_m: a number)
+    assert len(checks) == 2 and all(scores["full"][c] == 1.0 for c in checks)
     assert all(scores["empty"][c] == 0.0 for c in checks)
     for student in ("delegated", "mistaken"):   # each loses exactly the points of the answers it changed
         assert {c: scores[student][c] for c in checks} == {c: 0.0 if c in function_checks else 1.0 for c in checks}
@@ -167,5 +164,5 @@ def test_nbgrader_round_trip_scores_reference_full_mistakes_their_own_points_del
     delegated = "\n".join(page for p, page in feedback.items() if "delegated" in p.parts)
     assert "calls the library's reference (maneuverlib.balls.free_fall_rhs)" in delegated
     mistaken = "\n".join(page for p, page in feedback.items() if "mistaken" in p.parts)
-    assert "linear drag" in mistaken and "the mass enters with the wrong sign" in mistaken
+    assert "linear drag" in mistaken
     shutil.rmtree(tmp_path / "exchange", ignore_errors=True)

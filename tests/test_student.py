@@ -223,14 +223,15 @@ def test_nbgrader_metadata_is_derived_from_the_markers():
     graded = [c for c in nb.cells if "nbgrader" in c.metadata]
     answers = [c for c in graded if c.metadata.nbgrader.solution]
     checks = [c for c in graded if c.metadata.nbgrader.grade]
-    assert len(answers) == 3 and len(checks) == 3 and points == 3
+    assert len(answers) == 6 and len(checks) == 5 and points == 5
     for cell in answers:
         assert BEGIN in cell.source and not cell.metadata.nbgrader.locked
         # the hint stays above the region, where nbgrader's own placeholder keeps it
         assert cell.source.index("# HINT:") < cell.source.index(BEGIN)
     for cell in checks:
         meta = cell.metadata.nbgrader
-        assert "assert verdict, verdict.message" in cell.source and meta.locked and meta.points == 1
+        assert "verdict.message" in cell.source and meta.locked and meta.points == 1
+        assert "### BEGIN HIDDEN TESTS" in cell.source          # the stored reference values decide
     assert len({c.metadata.nbgrader.grade_id for c in graded}) == len(graded)
     assert not any("explorers" in c.source for c in nb.cells)          # no widgets in a graded notebook
 
