@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from . import validate
-from .maneuvers import initial_state, trial_setup
+from .maneuvers import environment_setting, initial_state, trial_setup
 from .results import TrialResult, mark_at
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
 from .steady_turn import AUTO_LIMIT_DEG_S
@@ -98,7 +98,7 @@ def _steady_row(leg, rudder_deg, state, held, steady):
 
 def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_DEG,
                 rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S,
-                max_hold_s=MAX_HOLD_S, sample_s=5.0, rtol=RTOL, atol=ATOL):
+                max_hold_s=MAX_HOLD_S, sample_s=5.0, rtol=RTOL, atol=ATOL, environment=None):
     """Return a TrialResult of the direct (Dieudonne) spiral.
 
     From the straight course the rudder goes to the first of ``rudder_steps_deg`` (one extreme) and
@@ -116,7 +116,7 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
     of the two legs' yaw rates at zero rudder (NaN if the sequence misses 0); ``total_time_s``;
     and the point lists ``rudder_deg``, ``yaw_rate_deg_s`` (both legs, in trial order).
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     steps = [float(x) for x in np.atleast_1d(rudder_steps_deg).tolist()]
     for x in steps:
@@ -143,7 +143,7 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
     metrics.update(total_time_s=float(t), rudder_deg=points["rudder_deg"].tolist(),
                    yaw_rate_deg_s=points["r_deg_s"].tolist())
     settings = dict(speed_kn=speed_kn, rudder_steps_deg=list(steps), rate_deg_s=rate_deg_s, window_s=window,
-                    tol_deg_s=tol_deg_s, max_hold_s=max_hold)
+                    tol_deg_s=tol_deg_s, max_hold_s=max_hold, **environment_setting(environment))
     return TrialResult("spiral", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m,
                        points=points)
 
@@ -182,7 +182,7 @@ def _loop_metrics(points):
 
 def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S,
                  window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S, max_hold_s=MAX_HOLD_S, sample_s=5.0,
-                 rtol=RTOL, atol=ATOL):
+                 rtol=RTOL, atol=ATOL, environment=None):
     """Return a TrialResult of the pull-out test, to port (+rudder_deg) and to starboard.
 
     On each side the ship turns steadily with the rudder at +-|rudder_deg| (held until steady, the
@@ -193,7 +193,7 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
     ``residual_yaw_rate_starboard_deg_s``, their difference ``residual_difference_deg_s`` (an
     estimate of the loop height), the steady rates before the return and the times the decay took.
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     size = abs(validate.finite("rudder_deg", rudder_deg))
     if size == 0:
@@ -224,7 +224,7 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
     metrics["residual_difference_deg_s"] = (metrics["residual_yaw_rate_starboard_deg_s"]
                                             - metrics["residual_yaw_rate_port_deg_s"])
     settings = dict(speed_kn=speed_kn, rudder_deg=size, rate_deg_s=rate_deg_s, window_s=window,
-                    tol_deg_s=tol_deg_s, max_hold_s=max_hold)
+                    tol_deg_s=tol_deg_s, max_hold_s=max_hold, **environment_setting(environment))
     return TrialResult("pullout", settings, pd.concat(frames), metrics, marks, L_m=ship.L_m,
                        points=pd.DataFrame(rows))
 
@@ -233,7 +233,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
                         rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, gain_s=DEFAULT_GAIN_S,
                         integral_time_s=DEFAULT_INTEGRAL_TIME_S, controller_step_s=DEFAULT_CONTROLLER_STEP_S,
                         window_s=STEADY_WINDOW_S, tol_deg_s=REVERSE_TOL_DEG_S, max_hold_s=MAX_HOLD_S, sample_s=5.0,
-                        rtol=RTOL, atol=ATOL):
+                        rtol=RTOL, atol=ATOL, environment=None):
     """Return a TrialResult of the reverse (Bech) spiral: the mean rudder that holds each yaw rate.
 
     A sampled PI controller on the yaw rate steers through the rate-limited gear: every
@@ -246,7 +246,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
     are recorded. Metrics: the point lists ``rudder_deg``, ``yaw_rate_deg_s``, ``target_yaw_rate_deg_s``
     and ``total_time_s``.
     """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
+    ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
     gain = validate.in_range("gain_s", gain_s, 1.0, 1e4, "s")
     integral_time = validate.in_range("integral_time_s", integral_time_s, 1.0, 1e4, "s")
@@ -294,6 +294,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
     metrics = {"rudder_deg": points["rudder_deg"].tolist(), "yaw_rate_deg_s": points["r_deg_s"].tolist(),
                "target_yaw_rate_deg_s": points["target_r_deg_s"].tolist(), "total_time_s": float(t)}
     settings = dict(speed_kn=speed_kn, yaw_rates_deg_s=targets, rate_deg_s=rate_deg_s, gain_s=gain,
-                    integral_time_s=integral_time, controller_step_s=dt, window_s=window, tol_deg_s=tol_deg_s)
+                    integral_time_s=integral_time, controller_step_s=dt, window_s=window, tol_deg_s=tol_deg_s,
+                    **environment_setting(environment))
     return TrialResult("reverse_spiral", settings, trajectory.frame(sample_s), metrics, L_m=ship.L_m,
                        points=points)

@@ -38,6 +38,7 @@ from .checks_trials import (
 )
 from .compare import PLACEHOLDER, CheckResult
 from .guard import install_cell_guard
+from .autopilot_check import heading_pid_check
 from .stability_check import is_steady_check
 
 CHECKS = {
@@ -49,6 +50,7 @@ CHECKS = {
     "06": [advance_and_transfer, tactical_diameter, rudder_rate, circle_run, tactical_diameter_at_20_deg],
     "07": [first_overshoot_limit, overshoots, zigzag_run, first_overshoot_stable_ship],
     "08": [is_steady_check],
+    "09": [heading_pid_check],
 }
 
 __all__ = ["CHECKS", "PLACEHOLDER", "CheckResult", "install_cell_guard", "overshoots_from_history",
