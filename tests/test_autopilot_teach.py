@@ -38,11 +38,11 @@ def test_each_usual_mistake_is_named(student, words):
     assert not verdict and words in verdict.message, verdict.message
 
 
-def test_an_unwritten_answer_stops_with_the_placeholder():
+def test_an_unwritten_answer_fails_with_the_placeholders_hint():
     def unwritten(*args):
-        raise NotImplementedError("YOUR CODE HERE")
-    with pytest.raises(NotImplementedError, match="heading_pid is not written yet"):
-        heading_pid_check(unwritten)
+        raise NotImplementedError("Write the PID step")
+    verdict = heading_pid_check(unwritten)   # a check never raises: the cell's assert shows the verdict
+    assert not verdict and verdict.message == "heading_pid is not written yet - Write the PID step."
 
 
 def test_the_explorer_shows_course_keeping_and_a_course_change():

@@ -12,6 +12,7 @@ test). The comparison is :mod:`~maneuverlib.teach.compare`'s; the checks live in
 group of exercises; :func:`install_cell_guard` (:mod:`~maneuverlib.teach.guard`) is called by the
 student edition's first cell, never on import.
 """
+from .autopilot_check import heading_pid_check
 from .checks_abs import abs_eom, surge_rhs, sway_rhs, vlcc_rhs, yaw_rate_after_1000_s, yaw_rate_with_half_nv, yaw_rhs
 from .checks_basics import (
                             ball_path_rhs,
@@ -38,7 +39,6 @@ from .checks_trials import (
 )
 from .compare import PLACEHOLDER, CheckResult
 from .guard import install_cell_guard
-from .autopilot_check import heading_pid_check
 from .stability_check import is_steady_check
 
 CHECKS = {
