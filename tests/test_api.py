@@ -18,8 +18,7 @@ from maneuverlib import (
 from maneuverlib.course.student import EditionError
 
 PACKAGE = Path(maneuverlib.__file__).parent
-# Left to its owner, issue 22 (it splits the self-check module): private helpers, not public functions.
-PENDING = {"maneuverlib/teach/selfcheck.py"}
+PENDING: set[str] = set()  # files left to their owners' issues (none now)
 
 
 def test_the_package_exports_what_a_user_needs():

@@ -95,10 +95,9 @@ def test_no_module_imports_a_higher_layer():
 
 
 # Being made public by their owners' issues (22: the self-check engine; 25: the widget helpers).
-PENDING = {(f"maneuverlib.teach.{m}", "maneuverlib.teach.selfcheck._compare")
-           for m in ("stability_check", "autopilot_check")} | {
-    (f"maneuverlib.teach.{m}", f"maneuverlib.teach.explorers.{name}")
-    for m in ("stability_explorer", "autopilot_explorer")
+PENDING = {
+    (f"maneuverlib.teach.{module}", f"maneuverlib.teach.explorers.{name}")
+    for module in ("stability_explorer", "autopilot_explorer")
     for name in ("_checkbox", "_KeptLines", "_legend_above", "_number", "_slider")}
 
 
