@@ -31,11 +31,11 @@ from . import validate
 from .abs_model import ModelValidityError, hull_forces, prepare
 from .environment import EnvironmentModel
 from .linear import nomoto
-from .maneuvers import environment_setting, initial_state, trial_setup
 from .results import TrialResult
 from .ship import ship_or_default
 from .sideslip import reference_resistance
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
+from .trial_base import environment_setting, initial_state, trial_setup
 from .units import DEFAULT_RUDDER_RATE_DEG_S, KNOT_M_S, knots_to_m_s
 from .wind import wind_loads
 

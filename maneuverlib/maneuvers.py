@@ -3,26 +3,41 @@
 Each trial returns a :class:`TrialResult`: the time series as a DataFrame (index ``t_s``; SI units
 and degrees) and ``metrics``, a dict of named numbers in metres, seconds and degrees.
 Rudder sign convention: positive ``rudder_deg`` turns the ship to port (docs/model.md §2).
-Every trial takes ``environment``: None (calm, the default) or an ``environment.Environment`` with
-a uniform current and a steady wind (docs/model.md §15); it is then kept in ``settings``.
+The crash stop lives in :mod:`maneuverlib.crash_stop`, the neutral rudder in
+:mod:`maneuverlib.steady_turn` and the shared setup in :mod:`maneuverlib.trial_base` (all
+importable from here too). Every trial takes ``environment``: None (calm, the default) or an
+``environment.Environment`` with a uniform current and a steady wind (docs/model.md §15); it is
+then kept in ``settings``.
 """
 import functools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
-
-import numpy as np
-from scipy.optimize import fsolve
 
 from . import validate
-from .abs_model import Model, accelerations, prepare
-from .environment import Environment, EnvironmentModel, environment_or_none, prepare_in, through_water
+from .crash_stop import crash_stop_test
+from .environment import Environment, through_water
 from .geometry import overshoot_angles, turning_geometry
 from .results import TrialResult, mark_at
-from .rudder import SteeringGear
-from .ship import Ship, ship_or_default
-from .simulate import ATOL, RTOL, U_MIN_M_S, Crossing, Phase, Trajectory, run_phase
-from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_SPEED_KN, MIN_SPEED_KN, knots_to_m_s, rudder_range_text
+from .ship import Ship
+from .simulate import ATOL, RTOL, Crossing, Phase, Trajectory, run_phase
+from .steady_turn import NeutralRudder, neutral_rudder
+from .trial_base import (
+                         environment_setting,
+                         heading_change,
+                         initial_state,
+                         l_over_v_s,
+                         side_name,
+                         steadiness,
+                         trial_setup,
+                         turn_failure,
+                         turning_command,
+)
+from .units import DEFAULT_RUDDER_RATE_DEG_S
+
+# What the module offers: its trials, and (from the modules they are built on) the crash stop, the
+# neutral rudder and the setup every trial starts from.
+__all__ = ["straight_run", "circle_test", "zigzag_test", "initial_turning_test", "crash_stop_test", "neutral_rudder",
+           "NeutralRudder", "trial_setup", "initial_state", "environment_setting"]
 
 # Time limits follow the ship: they are counted in L/V, the time to sail one ship length, so that
 # every speed of the course's range (0.5-30 kn) has the same room; the ABS model's motion at a
@@ -30,86 +45,10 @@ from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_SPEED_KN, MIN_SPEED_KN, knots_
 TURN_LIMIT_LV = 300.0          # circle: execute to the end of the run, at most
 ZIGZAG_PHASE_LIMIT_LV = 200.0  # zig-zag: one reversal to the next, at most
 INITIAL_TURNING_LIMIT_LV = 100.0
-CRASH_STOP_LIMIT_LV = 3000.0   # counted with the slower of approach and astern speed
-# Largest step of the crash stop, in units of U_MIN L / V^2 (the time a deceleration of V^2 / L
-# takes to remove the last U_MIN of speed, V the astern command): 0.5 s at -15 kn for the VLCC;
-# shorter steps for a stronger astern command, longer ones for a weaker one.
-CRASH_STOP_STEP = 8.5
 # Steady turn (docs/model.md §9): over the last STEADY_WINDOW_LV, the yaw rate and the speed each
 # vary by less than STEADY_TOLERANCE of their final value.
 STEADY_WINDOW_LV = 5.0
 STEADY_TOLERANCE = 1e-3
-
-
-def trial_setup(ship: Ship | None, speed_kn: float, rate_deg_s: float | None,
-                environment: Environment | None = None) -> tuple[Ship, Model | EnvironmentModel, float, SteeringGear]:
-    """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs; the model
-    is in the environment (a current, a wind) when one is given (docs/model.md §15)."""
-    ship = ship_or_default(ship)
-    speed = validate.speed_kn("speed_kn", speed_kn)
-    gear = SteeringGear(rate_deg_s=rate_deg_s)
-    model = prepare_in(prepare(ship), environment_or_none(environment, speed))
-    return ship, model, knots_to_m_s(speed), gear
-
-
-def environment_setting(environment):
-    """Return {"environment": environment} for a trial's settings, or {} in calm conditions."""
-    return {} if environment is None else {"environment": environment}
-
-
-def _l_over_v(ship, u_c):
-    """Return L/V in s: the time to sail one ship length at u_c (m/s)."""
-    return ship.L_m / u_c
-
-
-def _turn_failure(ship, speed_kn, rudder_deg, wanted, turned_deg, target_deg, elapsed_s, l_over_v, what):
-    """Return the message of a turn that did not reach target_deg: the wrong side (with the neutral
-    rudder) or too slow. ``wanted`` is -1 for port, +1 starboard; turned_deg is signed to that side."""
-    side = _side(wanted)
-    try:
-        neutral = neutral_rudder(ship, speed_kn).rudder_deg if turned_deg < 0 else None
-    except (RuntimeError, ValueError):  # e.g. a variant without rudder forces has no neutral rudder
-        neutral = None
-    if neutral is not None:
-        bound = f"{'>' if wanted < 0 else '<'} {neutral:+.2f} deg"
-        if (rudder_deg - neutral) * -wanted > 0:  # positive rudder turns to port (wanted = -1)
-            return (f"with {rudder_deg:+g} deg rudder the ship turns to {_side(-wanted)}: it is "
-                    f"course-unstable, and this rudder, only {abs(rudder_deg - neutral):.2f} deg to {side} "
-                    f"of the neutral rudder {neutral:+.2f} deg, cannot turn it to {side}; use a larger "
-                    f"|rudder_deg| ({what})")
-        return (f"with {rudder_deg:+g} deg rudder the ship turns to {_side(-wanted)}: the neutral rudder "
-                f"is {neutral:+.2f} deg, so a {side} turn needs rudder_deg {bound} ({what})")
-    return (f"the heading changed only {turned_deg:.1f} deg of {target_deg:g} deg to {side} in "
-            f"{elapsed_s:.0f} s ({elapsed_s / l_over_v:.0f} L/V) with {rudder_deg:+g} deg rudder ({what}); "
-            f"a larger |rudder_deg| turns faster")
-
-
-def _steadiness(trajectory, t_end, window_s):
-    """Return (yaw-rate change, speed change) over [t_end - window_s, t_end], each as a fraction of
-    its value at t_end: (max - min) / |final| of r and of U = sqrt(u^2 + v^2)."""
-    _, states = trajectory.states_at(np.linspace(max(t_end - window_s, trajectory.pieces[0][0]), t_end, 201))
-    r, speed = states[:, 2], np.hypot(states[:, 0], states[:, 1])
-    r_change = np.ptp(r) / abs(r[-1]) if r[-1] != 0 else math.inf
-    return float(r_change), float(np.ptp(speed) / speed[-1])
-
-
-def _turning_command(gear, rudder_deg, trial):
-    """Return (command in rad, turn): turn = -1 for a port turn (heading decreasing), +1 starboard."""
-    command = gear.command_rad(rudder_deg)
-    if command == 0:
-        raise validate.InputError(f"rudder_deg must not be 0 for {trial} (the limits are "
-                         f"{rudder_range_text(gear.max_rudder_deg)}, without 0)")
-    return command, (-1.0 if command > 0 else 1.0)  # positive rudder turns to port
-
-
-def _side(turn):
-    """Return "port" for turn = -1 (heading decreasing) and "starboard" for +1."""
-    return "port" if turn < 0 else "starboard"
-
-
-def initial_state(u_c: float) -> np.ndarray:
-    """Return the state of a ship running straight ahead at u = u_c, rudder amidships."""
-    return np.array([u_c, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
 
 
 def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 0.0,
@@ -260,9 +199,9 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
     ('port', 1248)
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
-    command, turn = _turning_command(gear, rudder_deg, "a turning circle")
+    command, turn = turning_command(gear, rudder_deg, "a turning circle")
     execute = validate.in_range("execute_s", execute_s, *validate.EXECUTE_RANGE_S, "s")
-    l_over_v = _l_over_v(ship, u_c)
+    l_over_v = l_over_v_s(ship, u_c)
     if duration_s is None:
         duration = None
         t_end = execute + TURN_LIMIT_LV * l_over_v
@@ -285,7 +224,7 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
     # Advance, transfer and tactical diameter are judged relative to the water (docs/model.md §15).
     x_e, y_e = through_water(model, t, state[3], state[4])
     psi_e = state[5]
-    watch = [Crossing(f"turned_{angle}", _heading_change(psi_e, turn, angle), 0)
+    watch = [Crossing(f"turned_{angle}", heading_change(psi_e, turn, angle), 0)
              for angle in (90, 180, 360)]
     # Without a duration the turn phase stops at 360 deg and is then extended window by window.
     stop = watch.pop() if duration is None else None
@@ -293,11 +232,11 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
                             Phase(t_end, u_c, command, gear, watch=tuple(watch), stop=stop),
                             rtol=rtol, atol=atol)
     window = STEADY_WINDOW_LV * l_over_v
-    change = _steadiness(trajectory, t, window)
+    change = steadiness(trajectory, t, window)
     while duration is None and max(change) >= STEADY_TOLERANCE and t < t_end:
         t, state, _ = run_phase(model, trajectory, t, state,
                                 Phase(min(t + window, t_end), u_c, command, gear), rtol=rtol, atol=atol)
-        change = _steadiness(trajectory, t, window)
+        change = steadiness(trajectory, t, window)
     marks = {"execute": mark_at(execute, trajectory.state_at(execute))}
     hits = {}
     for angle in (90, 180):
@@ -309,7 +248,7 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
                     f"the heading changed only {turned:.1f} deg of the {angle} deg needed within duration_s = "
                     f"{duration:g} s; increase duration_s (at most {validate.DURATION_RANGE_S[1]:g} s) or "
                     f"leave it None to run until the turn is steady")
-            raise validate.InputError(_turn_failure(ship, speed_kn, rudder_deg, turn, turned, angle,
+            raise validate.InputError(turn_failure(ship, speed_kn, rudder_deg, turn, turned, angle,
                                                     t - execute, l_over_v, "a turning circle"))
         hits[angle] = hit
         marks[f"turned_{angle}"] = mark_at(*hit)
@@ -333,13 +272,7 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
     validate.sample_s("sample_s", sample_s, t)
     return TrialResult("circle", settings, functools.partial(trajectory.frame, sample_s),
                        {k: float(v) for k, v in metrics.items()}, marks, L_m=ship.L_m,
-                       turn_side=_side(turn))
-
-
-def _heading_change(psi_ref, turn, angle_deg):
-    """Return fn(t, state) that crosses zero when the heading has turned angle_deg to the turn side."""
-    target = psi_ref + turn * math.radians(angle_deg)
-    return lambda t, y: y[5] - target
+                       turn_side=side_name(turn))
 
 
 def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 10.0,
@@ -411,7 +344,7 @@ def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
     reversals = validate.integer("reversals", reversals, *validate.REVERSALS_RANGE)
     validate.sample_s("sample_s", sample_s, 0.0)
     rtol, atol = validate.tolerances(rtol, atol)
-    l_over_v = _l_over_v(ship, u_c)
+    l_over_v = l_over_v_s(ship, u_c)
     trajectory = Trajectory()
     state = initial_state(u_c)
     t, psi0 = 0.0, 0.0
@@ -425,7 +358,7 @@ def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
         if last:  # after the last reversal, run just to the heading's extreme
             stop = Crossing("last_extreme", lambda _t, y: y[2], int(side))
         else:     # the next reversal: the heading has changed by heading_deg to this side
-            stop = Crossing("reversal", _heading_change(psi0, side, heading_deg), int(side))
+            stop = Crossing("reversal", heading_change(psi0, side, heading_deg), int(side))
         trajectory.crossings.pop("yaw_extreme", None)
         t_start, psi_start = t, state[5]
         phase = Phase(t + ZIGZAG_PHASE_LIMIT_LV * l_over_v, u_c, command, gear,
@@ -435,7 +368,7 @@ def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
             turned = math.degrees(side * (state[5] - psi_start))
             what = (f"the zig-zag {rudder_deg:g}/{heading_deg:g} did not reach its check heading "
                     f"{-side * heading_deg:+g} deg (+ = port) for reversal {k + 1}")
-            raise validate.InputError(_turn_failure(ship, speed_kn, math.degrees(command), side, turned,
+            raise validate.InputError(turn_failure(ship, speed_kn, math.degrees(command), side, turned,
                                                     heading_deg, t - t_start, l_over_v, what))
         if k > 0:
             # The yaw rate passes zero once between two reversals: that is the heading's extreme.
@@ -511,134 +444,23 @@ def initial_turning_test(ship: Ship | None = None, speed_kn: float = 15.0, rudde
     530
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
-    command, turn = _turning_command(gear, rudder_deg, "an initial turning test")
+    command, turn = turning_command(gear, rudder_deg, "an initial turning test")
     change = validate.in_range("heading_deg", heading_deg, *validate.HEADING_RANGE_DEG, "deg")
     rtol, atol = validate.tolerances(rtol, atol)
-    l_over_v = _l_over_v(ship, u_c)
+    l_over_v = l_over_v_s(ship, u_c)
     trajectory = Trajectory()
-    stop = Crossing("turned", _heading_change(0.0, turn, change), 0)
+    stop = Crossing("turned", heading_change(0.0, turn, change), 0)
     t, state, stopped = run_phase(model, trajectory, 0.0, initial_state(u_c),
                                   Phase(INITIAL_TURNING_LIMIT_LV * l_over_v, u_c, command, gear, stop=stop),
                                   rtol=rtol, atol=atol)
     if not stopped:
         turned = math.degrees(turn * state[5])
-        raise validate.InputError(_turn_failure(ship, speed_kn, rudder_deg, turn, turned, change, t, l_over_v,
+        raise validate.InputError(turn_failure(ship, speed_kn, rudder_deg, turn, turned, change, t, l_over_v,
                                                 "an initial turning test"))
     metrics = {"distance_m": trajectory.track_length_m(), "time_s": t}
     settings = dict(speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=change, rate_deg_s=rate_deg_s)
     settings.update(environment_setting(environment))
     return TrialResult("initial_turning", settings, functools.partial(trajectory.frame, 1.0), metrics,
-                       {"turned": mark_at(t, state)}, L_m=ship.L_m, turn_side=_side(turn))
+                       {"turned": mark_at(t, state)}, L_m=ship.L_m, turn_side=side_name(turn))
 
 
-@dataclass(frozen=True)
-class NeutralRudder:
-    """The steady straight course: the rudder angle (deg) that holds it, and u, v there (m/s)."""
-
-    rudder_deg: float
-    u_m_s: float
-    v_m_s: float
-
-
-def neutral_rudder(ship: Ship | None = None, speed_kn: float = 15.0) -> NeutralRudder:
-    """Return the NeutralRudder of the steady straight course (r = 0) at command speed_kn.
-
-    Solves u_dot = v_dot = r_dot = 0 with r = 0 for u, v and the rudder angle that cancels the
-    single-screw asymmetry.
-
-    Parameters
-    ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
-
-    Returns
-    -------
-    NeutralRudder
-        ``rudder_deg`` (positive to port) and the ``u_m_s``, ``v_m_s`` of that course.
-
-    Raises
-    ------
-    InputError
-        For a bad argument, or when no steady straight course exists for this ship.
-    """
-    ship = ship_or_default(ship)
-    u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
-
-    def residual(x):
-        u, v, delta = x
-        du, dv, dr = accelerations(ship, u, v, 0.0, delta, u_c)
-        return [du / u_c * 100, dv / u_c * 100, dr * ship.L_m / u_c * 100]
-
-    solution, info, ok, message = fsolve(residual, [u_c, 0.0, 0.0], full_output=True, xtol=1e-13)
-    if ok != 1:
-        raise validate.InputError(f"no steady straight course found at speed_kn = {speed_kn!r} for this "
-                                  f"ship: {message}")
-    u, v, delta = solution
-    return NeutralRudder(math.degrees(delta), float(u), float(v))
-
-
-def crash_stop_test(ship: Ship | None = None, speed_kn: float = 15.0, astern_command_kn: float = -15.0,
-                    rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
-    """Return a TrialResult of a crash stop: at t = 0 the command speed jumps to astern_command_kn.
-
-    The run ends when the surge speed falls to the model's validity limit (u -> 0): the ABS model
-    knows no astern motion, so the stop is followed up to that instant and no further.
-
-    Parameters
-    ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
-    astern_command_kn : float, optional
-        The astern command speed in knots, -30 to -0.5; default -15.
-    rtol, atol : float, optional
-        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
-        defaults 1e-6 and 1e-8.
-    environment : Environment or None, optional
-        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
-
-    Returns
-    -------
-    TrialResult
-        ``kind`` "crash_stop"; ``metrics``: ``track_reach_m`` (path length), ``head_reach_m``
-        (along the approach heading), ``lateral_deviation_m`` and ``time_to_stop_s``; ``marks``:
-        ``stopped``.
-
-    Raises
-    ------
-    InputError
-        For an argument outside its range (the message names it, its value and the range), or a
-        trial that cannot be completed with these settings (the message says why).
-    ModelValidityError
-        If the run leaves the model's range of validity (u <= 0).
-
-    Examples
-    --------
-    >>> from maneuverlib import crash_stop_test
-    >>> round(crash_stop_test().metrics["track_reach_m"])
-    1928
-    """
-    ship, model, u_c, gear = trial_setup(ship, speed_kn, None, environment)
-    astern = validate.in_range("astern_command_kn", astern_command_kn, -MAX_SPEED_KN, -MIN_SPEED_KN, "kn")
-    rtol, atol = validate.tolerances(rtol, atol)
-    # The limit follows the slower of the two speeds; near rest (u << |u_c|) the deceleration
-    # scales with the astern command's square, and so does the step that cannot overshoot u = 0.
-    astern_m_s = knots_to_m_s(-astern)
-    trajectory = Trajectory()
-    # Short steps: no stage of an integrator step may reach u <= 0 before the rest event fires.
-    phase = Phase(CRASH_STOP_LIMIT_LV * _l_over_v(ship, min(u_c, astern_m_s)), -astern_m_s, 0.0, gear,
-                  end_at_rest=True, max_step=CRASH_STOP_STEP * U_MIN_M_S * ship.L_m / astern_m_s**2)
-    t, state, stopped = run_phase(model, trajectory, 0.0, initial_state(u_c), phase, rtol=rtol, atol=atol)
-    if not stopped:
-        raise validate.InputError(f"the ship did not stop within {t:.0f} s ({CRASH_STOP_LIMIT_LV:g} L/V); "
-                                  f"use a stronger astern_command_kn (got {astern_command_kn!r} kn)")
-    head, lateral = through_water(model, t, state[3], state[4])  # relative to the water, as the turn's
-    metrics = {"track_reach_m": trajectory.track_length_m(), "head_reach_m": float(head),
-               "lateral_deviation_m": float(lateral), "time_to_stop_s": float(t)}
-    settings = dict(speed_kn=speed_kn, astern_command_kn=astern)
-    settings.update(environment_setting(environment))
-    return TrialResult("crash_stop", settings, functools.partial(trajectory.frame, 1.0), metrics,
-                       {"stopped": mark_at(t, state)}, L_m=ship.L_m)

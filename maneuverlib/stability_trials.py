@@ -19,11 +19,11 @@ import pandas as pd
 
 from . import validate
 from .environment import Environment
-from .maneuvers import environment_setting, initial_state, trial_setup
 from .results import TrialResult, mark_at
 from .ship import Ship
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
 from .steady_turn import AUTO_LIMIT_DEG_S
+from .trial_base import environment_setting, initial_state, trial_setup
 from .units import DEFAULT_RUDDER_RATE_DEG_S
 
 # The steadiness criterion of every trial here: the yaw rate is steady when it has changed by less

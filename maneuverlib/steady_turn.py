@@ -17,7 +17,7 @@ import pandas as pd
 from scipy.optimize import brentq, fsolve
 
 from . import validate
-from .abs_model import prepare
+from .abs_model import accelerations, prepare
 from .ship import Ship, ship_or_default
 from .units import knots_to_m_s
 
@@ -246,3 +246,55 @@ def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
     points = pd.DataFrame(rows)
     return SteadyTurnCurve(points=points, folds=tuple(folds), zero_rudder_deg_s=zeros, speed_kn=float(speed_kn),
                            ship=ship, walk=walk_pairs)
+
+
+# ---------------------------------------------------------------------------------------------
+# The straight course (r = 0): the neutral rudder
+
+
+@dataclass(frozen=True)
+class NeutralRudder:
+    """The steady straight course: the rudder angle (deg) that holds it, and u, v there (m/s)."""
+
+    rudder_deg: float
+    u_m_s: float
+    v_m_s: float
+
+
+def neutral_rudder(ship: Ship | None = None, speed_kn: float = 15.0) -> NeutralRudder:
+    """Return the NeutralRudder of the steady straight course (r = 0) at command speed_kn.
+
+    Solves u_dot = v_dot = r_dot = 0 with r = 0 for u, v and the rudder angle that cancels the
+    single-screw asymmetry.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+
+    Returns
+    -------
+    NeutralRudder
+        ``rudder_deg`` (positive to port) and the ``u_m_s``, ``v_m_s`` of that course.
+
+    Raises
+    ------
+    InputError
+        For a bad argument, or when no steady straight course exists for this ship.
+    """
+    ship = ship_or_default(ship)
+    u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
+
+    def residual(x):
+        u, v, delta = x
+        du, dv, dr = accelerations(ship, u, v, 0.0, delta, u_c)
+        return [du / u_c * 100, dv / u_c * 100, dr * ship.L_m / u_c * 100]
+
+    solution, info, ok, message = fsolve(residual, [u_c, 0.0, 0.0], full_output=True, xtol=1e-13)
+    if ok != 1:
+        raise validate.InputError(f"no steady straight course found at speed_kn = {speed_kn!r} for this "
+                                  f"ship: {message}")
+    u, v, delta = solution
+    return NeutralRudder(math.degrees(delta), float(u), float(v))
