@@ -43,9 +43,9 @@ test: venv
 bench: venv
 	$(PY) benchmarks/bench.py
 
-# The class dashboard: the four explorers served by Voila (optional extra `demo`) on 127.0.0.1.
+# The class dashboard: the five explorers served by Voila (optional extra `demo`) on 127.0.0.1, warm.
 demo: venv
-	$(PY) -m maneuverlib.teach.demo demo/dashboard.ipynb --port 8866
+	$(PY) -m maneuverlib.course.demo demo/dashboard.ipynb --port 8866
 
 student: venv
 	$(PY) -m maneuverlib student --out build/student --force
@@ -53,7 +53,7 @@ student: venv
 report: venv
 	$(PY) -m maneuverlib report --out build/report --force
 
-# The course as a static website, executed, readable offline: build/site/html/index.html.
+# The course as a static website, executed, readable offline: build/site/_build/html/index.html.
 site: venv
 	$(PY) -m maneuverlib.course.site --out build/site
 

@@ -3,6 +3,7 @@ import re
 
 import matplotlib
 import pytest
+from browser_session import browser, lab, scratch  # noqa: F401 - one Lab and one browser per worker (session)
 
 matplotlib.use("Agg")  # unit tests that plot need no display (the notebooks use the inline backend)
 

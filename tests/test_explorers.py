@@ -9,6 +9,7 @@ import pytest
 from matplotlib.lines import Line2D
 
 from maneuverlib import circle_test, neutral_rudder, straight_run, zigzag_test
+from maneuverlib.ship import default_ship
 from maneuverlib.abs_model import prepare
 from maneuverlib.maneuvers import _initial_state
 from maneuverlib.rudder import SteeringGear
@@ -17,6 +18,7 @@ from maneuverlib.teach import explorers as widgets
 from maneuverlib.units import knots_to_m_s
 
 ALL = [widgets.RunExplorer, widgets.CircleExplorer, widgets.ZigzagExplorer, widgets.VariantExplorer]
+DASHBOARD = [*ALL, widgets.StabilityExplorer]
 
 
 def png_size(data):
@@ -174,7 +176,7 @@ def test_plot_keeps_its_size_when_verdict_lines_come_and_go(explorers):
     explorer.set_values(heading_deg=15.0)
     sizes.add(png_size(explorer.image.value))
     assert sizes == {explorer.size_px}
-    assert explorer.image.layout.height == f"{explorer.size_px[1]}px"
+    assert f"aspect-ratio: {explorer.size_px[0]} / {explorer.size_px[1]}" in explorer.style.value
 
 
 def test_zigzag_first_rudder_must_be_a_side():
@@ -193,7 +195,7 @@ def test_run_explorer_neutral_rudder_preset_and_library_numbers(explorers):
 
 
 def test_run_explorer_execute_time_continues_the_straight_run():
-    ship = widgets.ship_or_default(None)
+    ship = default_ship()
     result = widgets.fixed_rudder_run(ship, rudder_deg=10.0, duration_s=800.0, execute_s=100.0, rate_deg_s=2.0)
     model, u_c, gear = prepare(ship), knots_to_m_s(15.0), SteeringGear(2.0)
     trajectory = Trajectory()
@@ -239,7 +241,7 @@ def test_changes_inside_a_running_event_loop_are_merged_into_one_update():
     assert "30° to port" in explorer.metrics.value
 
 
-def test_dashboard_notebook_is_committed_clean_and_builds_the_four_explorers():
+def test_dashboard_notebook_is_committed_clean_and_builds_the_five_explorers():
     from pathlib import Path
 
     import nbformat
@@ -247,12 +249,12 @@ def test_dashboard_notebook_is_committed_clean_and_builds_the_four_explorers():
     code = [cell for cell in nb.cells if cell.cell_type == "code"]
     assert all(cell.outputs == [] and cell.execution_count is None for cell in code)
     source = "\n".join(cell.source for cell in code)
-    assert all(f"{cls.__name__}(present=True)" in source for cls in ALL)
+    assert all(f"{cls.__name__}(present=True)" in source for cls in DASHBOARD)
 
 
 def test_offline_voila_template_drops_the_cdn_links(tmp_path):
     pytest.importorskip("voila")
-    from maneuverlib.teach import demo
+    from maneuverlib.course import demo
     share = demo.write_offline_template(tmp_path)
     page = (share / "voila" / "templates" / demo.TEMPLATE / "index.html.j2").read_text()
     assert "cdn.jsdelivr" not in page and "fontawesome" not in page
@@ -260,3 +262,20 @@ def test_offline_voila_template_drops_the_cdn_links(tmp_path):
     argv, env = demo.voila_command("demo/dashboard.ipynb", 8866, tmp_path)
     assert "--Voila.ip=127.0.0.1" in argv and f"--template={demo.TEMPLATE}" in argv
     assert env["JUPYTER_PATH"].startswith(str(share))
+    # Warm (a pool of pre-heated kernels), clean (idle kernels culled), quiet (encrypted channels).
+    assert "--preheat_kernel=True" in argv and f"--pool_size={demo.POOL_SIZE}" in argv
+    assert f"--MappingKernelManager.cull_idle_timeout={demo.CULL_IDLE_S}" in argv
+    assert "--KernelManager.transport_encryption=auto" in argv
+
+
+def test_presentation_toggle_switches_type_sizes_and_keeps_the_numbers():
+    explorer = widgets.CircleExplorer()
+    before = explorer.metrics.value
+    assert not explorer.present and "present" not in explorer.widget._dom_classes
+    explorer.projector.value = True   # the toggle on the explorer
+    assert explorer.present and "present" in explorer.widget._dom_classes
+    assert explorer.rc["font.size"] == 12.5 and explorer.figure.axes
+    assert "font-size: 17px" in explorer.style.value and "font-size: 16px" in explorer.style.value
+    assert explorer.metrics.value == before and png_size(explorer.image.value) == explorer.size_px
+    explorer.set_present(False)
+    assert not explorer.projector.value and "present" not in explorer.widget._dom_classes

@@ -2,7 +2,7 @@
 
 Each update solves the steady-turn curve (no time simulation: 15-30 ms), so a slider moves the
 S-curve, its folds and the loop while it is dragged. The explorer is one of the explorers of
-:mod:`maneuverlib.teach.explorers` (persistent figure, reset / keep / clear kept, presentation
+:mod:`maneuverlib.teach.explorer_base` (persistent figure, reset / keep / clear kept, presentation
 mode, placeholder on error). ``draw_steady_curve`` is the shared drawing of the curve in the
 classic spiral diagram (yaw rate to port against rudder to port), used by the notebook's figures.
 """
@@ -12,7 +12,8 @@ from matplotlib.patches import Rectangle
 from ..course_stability import steady_turn_curve
 from ..linear import stability_index
 from ..ship import modified, ship_or_default
-from .explorers import Explorer, _checkbox, _KeptLines, _legend_above, _number, _slider
+from . import controls as ui
+from .explorer_base import Explorer, KeptLines, legend_above
 
 PORT_LABEL_RUDDER = "rudder angle δ [deg] (+ = port)"
 PORT_LABEL_YAW = "yaw rate to port −r [deg/s]"
@@ -78,9 +79,9 @@ class StabilityExplorer(Explorer):
 
     def make_controls(self):
         return {
-            "Nr_scale": _slider("scale Nr", 1.0, 0.5, 4.0, 0.1, "", ".2f"),
-            "Nv_scale": _slider("scale Nv", 1.0, 0.2, 1.5, 0.05, "", ".2f"),
-            "single_screw": _checkbox("single-screw asymmetry", True),
+            "Nr_scale": ui.slider("scale Nr", 1.0, 0.5, 4.0, 0.1, "", ".2f"),
+            "Nv_scale": ui.slider("scale Nv", 1.0, 0.2, 1.5, 0.05, "", ".2f"),
+            "single_screw": ui.checkbox("single-screw asymmetry", True),
         }
 
     def variant(self, Nr_scale, Nv_scale, single_screw):
@@ -95,7 +96,7 @@ class StabilityExplorer(Explorer):
         ax = self.ax = figure.add_subplot()
         ref = self._reference.points
         ax.plot(ref["rudder_deg"], -ref["r_deg_s"], color="k", ls=":", lw=1.5, label="default ship")
-        self.kept_curve = _KeptLines(ax, 1)
+        self.kept_curve = KeptLines(ax, 1)
         self.loop_span = ax.add_patch(Rectangle((0.0, 0.0), 0.0, 1.0, transform=ax.get_xaxis_transform(),
                                                 color="C1", alpha=0.15, lw=0, label="loop: two stable turns"))
         self.stable_line, = ax.plot([], [], color="C0", lw=2.0, label="stable steady turns")
@@ -109,7 +110,7 @@ class StabilityExplorer(Explorer):
         ax.set(xlabel=PORT_LABEL_RUDDER, ylabel=PORT_LABEL_YAW, xlim=(-self.rudder_lim_deg, self.rudder_lim_deg),
                ylim=(-self.yaw_lim_deg_s, self.yaw_lim_deg_s))
         ax.grid(True, alpha=0.3)
-        _legend_above(figure, 3, 0.84)
+        legend_above(figure, 3, 0.84)
         self.animate(*self.kept_curve.lines, self.loop_span, self.stable_line, self.unstable_line,
                      self.fold_marks, self.height_arrow, self.height_text)
         self.scaled_axes = []   # fixed limits
@@ -162,15 +163,15 @@ class StabilityExplorer(Explorer):
         self.height_arrow.set_visible(height > 0)
         self.height_text.set_visible(height > 0)
         rows = [("stability index C", f"{_scientific(c)} ({'stable' if c > 0 else 'unstable'})"),
-                ("loop width [deg]", _number(width, 2)),
-                ("loop height [deg/s]", _number(height, 3))]
+                ("loop width [deg]", ui.number(width, 2)),
+                ("loop height [deg/s]", ui.number(height, 3))]
         # Always two fold rows, so that the table keeps its height while the loop closes.
         for k in (1, 2):
             fold = folds[k - 1] if k <= len(folds) else None
             rows.append((f"fold {k}: δ [deg], r [deg/s]",
-                         "—" if fold is None else f"{_number(fold.rudder_deg, 2)}, {_number(fold.yaw_rate_deg_s, 3)}"))
-        rates = ", ".join(_number(round(r, 3) + 0.0, 3) for r in curve.zero_rudder_deg_s)  # no "−0.000"
+                         "—" if fold is None else f"{ui.number(fold.rudder_deg, 2)}, {ui.number(fold.yaw_rate_deg_s, 3)}"))
+        rates = ", ".join(ui.number(round(r, 3) + 0.0, 3) for r in curve.zero_rudder_deg_s)  # no "−0.000"
         rows.append(("r at zero rudder [deg/s]", rates or "none"))
-        note = ("<div><small>solid: steady turns a fixed rudder holds; dashed: unstable ones it cannot. "
-                "r &lt; 0 is a turn to port (positive rudder turns to port).</small></div>")
-        return rows, "<br>" + note
+        note = ui.note_html("solid: steady turns a fixed rudder holds; dashed: unstable ones it cannot. "
+                            "r &lt; 0 is a turn to port (positive rudder turns to port).")
+        return rows, "", note

@@ -1,0 +1,183 @@
+"""One JupyterLab and one Chromium per pytest worker, shared by every browser test (session scope).
+
+``tests/conftest.py`` imports the fixtures below, so that each worker starts them once:
+
+- ``scratch``: a scratch folder (HOME, TMPDIR, Chromium's profile, the served copy).
+- ``browser``: a Playwright persistent context of Debian's Chromium at 1280x720.
+- ``lab``: a :class:`Lab` serving a temporary copy of ``notebooks/`` on 127.0.0.1. A test opens its
+  own copy of the notebook it runs (``lab.open(page, notebook)``), in a fresh Lab layout with the
+  file browser open (the Lab's default), and the test's kernels are shut down after it
+  (``lab.shutdown_kernels()``), so no test sees another's kernel, layout or edits.
+
+Without Chromium or Playwright the fixtures skip the test, except on CI (CI=true), where a skip would
+hide a failure (``offline_browser.require_browser``).
+"""
+import itertools
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+from offline_browser import CHROMIUM, require_browser
+
+ROOT = Path(__file__).resolve().parent.parent
+ARTIFACTS = ROOT / "artifacts"
+TOKEN = "maneuverlib-browser-test"
+VIEWPORT = {"width": 1280, "height": 720}
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+def free_port():
+    """Return a TCP port free on 127.0.0.1 now."""
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def wait_for_url(url, process, timeout_s=90):
+    """Return once url answers (any HTTP status); raise if process exits or time runs out."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if process.poll() is not None:
+            raise RuntimeError(f"server exited early with code {process.returncode}")
+        try:
+            with urllib.request.urlopen(url, timeout=2):
+                return
+        except urllib.error.HTTPError:   # an answer, even "not found", means the server is up
+            return
+        except OSError:
+            time.sleep(0.2)
+    raise TimeoutError(f"{url} did not answer within {timeout_s} s")
+
+
+def scratch_env(scratch):
+    """Return the environment of the servers: HOME and TMPDIR in scratch, quiet Lab settings."""
+    home = scratch / "home"
+    settings = home / ".jupyter" / "lab" / "user-settings" / "@jupyterlab" / "apputils-extension"
+    settings.mkdir(parents=True, exist_ok=True)
+    (settings / "notification.jupyterlab-settings").write_text(
+        json.dumps({"fetchNews": "false", "checkForUpdates": False}))
+    # Lab renders only the cells in view by default; the tests look for the last cell's widgets.
+    notebook = settings.parent / "notebook-extension"
+    notebook.mkdir(exist_ok=True)
+    (notebook / "tracker.jupyterlab-settings").write_text(json.dumps({"windowingMode": "none"}))
+    (scratch / "tmp").mkdir(exist_ok=True)
+    env = dict(os.environ, HOME=str(home), TMPDIR=str(scratch / "tmp"),
+               JUPYTERLAB_SETTINGS_DIR=str(home / ".jupyter" / "lab" / "user-settings"))
+    env.pop("MPLBACKEND", None)
+    return env
+
+
+def start(command, env, log_path, url, cwd=None):
+    """Start a server in its own process group; return (process, log file) once url answers."""
+    log = open(log_path, "w")  # noqa: SIM115 - the server writes to it until it is stopped
+    process = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                               cwd=cwd)
+    try:
+        wait_for_url(url, process)
+    except Exception:
+        stop(process, log)
+        raise
+    return process, log
+
+
+def stop(process, log):
+    """Stop a server started by start (SIGTERM to its group, SIGKILL after 15 s)."""
+    os.killpg(process.pid, signal.SIGTERM)
+    try:
+        process.wait(timeout=15)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait(timeout=5)
+    log.close()
+
+
+class Lab:
+    """A JupyterLab on 127.0.0.1 serving a copy of the notebooks (one per pytest worker)."""
+
+    def __init__(self, port, served):
+        self.port, self.served = port, served
+        self._copies = itertools.count(1)
+
+    def url(self, path, **query):
+        """Return the URL of path on this Lab, with the token."""
+        extra = "".join(f"&{k}" if v is True else f"&{k}={v}" for k, v in query.items())
+        return f"http://127.0.0.1:{self.port}/{path}?token={TOKEN}{extra}"
+
+    def api(self, method, path):
+        """Return the decoded JSON answer of a REST call (None for an empty answer)."""
+        request = urllib.request.Request(self.url(f"api/{path}"), method=method)
+        with urllib.request.urlopen(request, timeout=30) as answer:
+            body = answer.read()
+        return json.loads(body) if body else None
+
+    def copy(self, notebook, source=None):
+        """Copy a notebook of notebooks/ (or the file source) under a new name; return its path on the Lab."""
+        stem = Path(notebook).stem
+        name = f"{stem}-{next(self._copies)}.ipynb"
+        shutil.copyfile(source or self.served / "notebooks" / notebook, self.served / "notebooks" / name)
+        return f"notebooks/{name}"
+
+    def write(self, name, notebook):
+        """Write an nbformat notebook into the served notebooks/ under a new name; return its Lab path."""
+        import nbformat
+        stem = Path(name).stem
+        path = self.served / "notebooks" / f"{stem}-{next(self._copies)}.ipynb"
+        nbformat.write(notebook, path)
+        return f"notebooks/{path.name}"
+
+    def shutdown_kernels(self):
+        """Shut down every kernel of this Lab (a test's kernels must not outlive it: 200 MB each)."""
+        for kernel in self.api("GET", "kernels") or []:
+            try:
+                self.api("DELETE", f"kernels/{kernel['id']}")
+            except urllib.error.HTTPError:
+                pass
+
+
+@pytest.fixture(scope="session")
+def scratch(tmp_path_factory):
+    """Return the scratch folder of this worker's browser tests (skips without Chromium)."""
+    require_browser()
+    return tmp_path_factory.mktemp("browser")
+
+
+@pytest.fixture(scope="session")
+def browser(scratch):
+    """Yield this worker's Playwright browser context (Debian's Chromium, 1280x720)."""
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as p:
+        context = p.chromium.launch_persistent_context(
+            str(scratch / "profile"), executable_path=CHROMIUM, headless=True, viewport=VIEWPORT,
+            args=CHROMIUM_ARGS)
+        context.set_default_timeout(60_000)
+        try:
+            yield context
+        finally:
+            context.close()
+
+
+@pytest.fixture(scope="session")
+def lab(scratch):
+    """Yield this worker's Lab (a copy of notebooks/ served on a free port); stop it at the end."""
+    served = scratch / "course"
+    shutil.copytree(ROOT / "notebooks", served / "notebooks")
+    port = free_port()
+    command = [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root", f"--port={port}",
+               "--ServerApp.ip=127.0.0.1", f"--IdentityProvider.token={TOKEN}",
+               f"--ServerApp.root_dir={served}", "--LabApp.news_url=None", "--ServerApp.open_browser=False"]
+    process, log = start(command, scratch_env(scratch), scratch / "lab.log",
+                         f"http://127.0.0.1:{port}/api/status?token={TOKEN}")
+    try:
+        yield Lab(port, served)
+    finally:
+        stop(process, log)
