@@ -10,6 +10,7 @@ import io
 import statistics
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -149,6 +150,11 @@ def main():
     print("\ncircle plot to PNG, median ms")
     for name, ms in rendering.items():
         print(f"  {name:<40} {ms:7.1f}")
+    latency = Path(__file__).resolve().parent.parent / "artifacts" / "browser_latency.txt"
+    if latency.exists():   # written by tests/test_browser_latency.py (a real browser, under load)
+        print(f"\nexplorers in the browser, last run of tests/test_browser_latency.py, ms\n{latency.read_text()}")
+    else:
+        print("\nexplorers in the browser: run pytest tests/test_browser_latency.py for the figures")
     ok = figures["circle_vs_tight_rel"] < AGREEMENT and figures["zigzag_vs_tight_rel"] < AGREEMENT
     print("\nmetrics agree with the tight-tolerance runs to 1e-4" if ok else
           "\nWARNING: metrics differ from the tight-tolerance runs by more than 1e-4")

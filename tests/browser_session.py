@@ -12,12 +12,12 @@
 Without Chromium or Playwright the fixtures skip the test, except on CI (CI=true), where a skip would
 hide a failure (``offline_browser.require_browser``).
 """
+import contextlib
 import itertools
 import json
 import os
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -26,6 +26,7 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from helpers import free_port
 from offline_browser import CHROMIUM, require_browser
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -34,13 +35,6 @@ TOKEN = "maneuverlib-browser-test"
 VIEWPORT = {"width": 1280, "height": 720}
 CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
-
-
-def free_port():
-    """Return a TCP port free on 127.0.0.1 now."""
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
 
 
 def wait_for_url(url, process, timeout_s=90):
@@ -138,10 +132,8 @@ class Lab:
     def shutdown_kernels(self):
         """Shut down every kernel of this Lab (a test's kernels must not outlive it: 200 MB each)."""
         for kernel in self.api("GET", "kernels") or []:
-            try:
+            with contextlib.suppress(urllib.error.HTTPError):
                 self.api("DELETE", f"kernels/{kernel['id']}")
-            except urllib.error.HTTPError:
-                pass
 
 
 @pytest.fixture(scope="session")
@@ -181,3 +173,90 @@ def lab(scratch):
         yield Lab(port, served)
     finally:
         stop(process, log)
+
+
+def kernels_of(pid):
+    """Return the pids of the kernel processes a server process started (its ipykernel children)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            ppid = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            command = (entry / "cmdline").read_bytes()
+        except (OSError, IndexError, ValueError):
+            continue
+        if ppid == pid and b"ipykernel" in command:
+            found.append(int(entry.name))
+    return sorted(found)
+
+
+def cpu_ticks(pids):
+    """Return the CPU time (clock ticks) the processes have used so far."""
+    total = 0
+    for pid in pids:
+        try:
+            fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        total += int(fields[11]) + int(fields[12])
+    return total
+
+
+class Dashboard:
+    """demo/dashboard.ipynb served by Voila as `make demo` serves it (one per pytest worker)."""
+
+    def __init__(self, process, log_path, port, pool_size):
+        self.process, self.log_path, self.pool_size = process, log_path, pool_size
+        self.url = f"http://127.0.0.1:{port}/"
+
+    def kernels(self):
+        """Return the pids of the server's kernels (the pre-heated pool and the pages')."""
+        return kernels_of(self.process.pid)
+
+    def wait_until_warm(self, timeout_s=300):
+        """Return once the pool is full and no kernel has used CPU for 2 s (the dashboard has run)."""
+        deadline = time.monotonic() + timeout_s
+        last, quiet_since = None, None
+        while time.monotonic() < deadline:
+            kernels = self.kernels()
+            if len(kernels) >= self.pool_size and "is filled" in self.log_path.read_text():
+                ticks = cpu_ticks(kernels)
+                if ticks != last:
+                    last, quiet_since = ticks, time.monotonic()
+                elif time.monotonic() - quiet_since >= 2.0:
+                    return
+            time.sleep(0.25)
+        raise TimeoutError(f"the dashboard's kernel pool was not warm within {timeout_s} s")
+
+    def wait_for_kernels(self, count, timeout_s):
+        """Return the seconds until the server has count kernels; raise AssertionError after timeout_s."""
+        start_s = time.monotonic()
+        while time.monotonic() - start_s < timeout_s:
+            if len(self.kernels()) == count:
+                return time.monotonic() - start_s
+            time.sleep(0.5)
+        raise AssertionError(f"{len(self.kernels())} kernels {timeout_s:.0f} s after the pages closed, "
+                             f"expected the pool's {count}")
+
+
+@pytest.fixture(scope="session")
+def dashboard(scratch):
+    """Yield this worker's Dashboard (Voila on a free port, signed, pre-heated); stop it at the end."""
+    pytest.importorskip("voila", reason="the demo extra is not installed (pip install -e '.[demo]')")
+    from maneuverlib.course import demo
+    port, folder, notebook = free_port(), scratch / "voila", ROOT / "demo" / "dashboard.ipynb"
+    demo.sign(notebook, folder)   # as `make demo` does before it starts Voila
+    command, env = demo.voila_command(notebook, port, folder)
+    env.update({k: v for k, v in scratch_env(scratch).items() if k in ("HOME", "TMPDIR")})
+    log_path = scratch / "voila.log"
+    process, log = start(command, env, log_path, f"http://127.0.0.1:{port}/voila/static/")
+    server = Dashboard(process, log_path, port, demo.POOL_SIZE)
+    try:
+        yield server
+    finally:
+        kernels = server.kernels()
+        stop(process, log)
+        for pid in kernels:   # a kernel the server did not stop in time
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)

@@ -1,9 +1,14 @@
 """Shared test setup: notebooks fail on any Python warning in their outputs."""
+import contextlib
 import re
 
 import matplotlib
 import pytest
-from browser_session import browser, lab, scratch  # noqa: F401 - one Lab and one browser per worker (session)
+
+# One Lab, one dashboard and one browser per worker, for every browser test (session fixtures); absent
+# where this file is copied alone (a test of its warning check).
+with contextlib.suppress(ModuleNotFoundError):
+    from browser_session import browser, dashboard, lab, scratch  # noqa: F401
 
 matplotlib.use("Agg")  # unit tests that plot need no display (the notebooks use the inline backend)
 

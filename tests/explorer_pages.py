@@ -24,21 +24,23 @@ LAYOUT_JS = """(el) => {
     const cut = [], scrolling = [], truncated = [];
     const parts = el.querySelectorAll('.widget-slider, .widget-readout, .widget-label, button, .widget-checkbox, ' +
         'img.explorer-plot, .explorer-placeholder, .explorer-metrics, .explorer-verdict, .explorer-table, ' +
-        '.explorer-title, .explorer-status, .explorer-note, .explorer-list');
+        '.explorer-title, .explorer-status, .explorer-aside, .explorer-list');
     for (const n of parts) {
         if (!visible(n)) continue;
         const r = n.getBoundingClientRect();
         if (r.right > right + 1 || r.left < left - 1)
-            cut.push(`${name(n)}: ${Math.round(r.left)}-${Math.round(r.right)} px, area ${Math.round(left)}-${Math.round(right)} px`);
+            cut.push(`${name(n)}: ${Math.round(r.left)}-${Math.round(r.right)} px, ` +
+                     `area ${Math.round(left)}-${Math.round(right)} px`);
     }
+    const wider = n => n.scrollWidth > n.clientWidth + 1;
+    const scrolls = n => wider(n) && ['auto', 'scroll'].includes(getComputedStyle(n).overflowX);
     for (let n = el; n && n !== document.documentElement; n = n.parentElement)
-        if (n.scrollWidth > n.clientWidth + 1 && ['auto', 'scroll'].includes(getComputedStyle(n).overflowX))
-            scrolling.push(`${name(n)}: ${n.scrollWidth} > ${n.clientWidth} px`);
+        if (scrolls(n)) scrolling.push(`${name(n)}: ${n.scrollWidth} > ${n.clientWidth} px`);
     for (const n of el.querySelectorAll('*'))
-        if (visible(n) && n.scrollWidth > n.clientWidth + 1 && ['auto', 'scroll'].includes(getComputedStyle(n).overflowX))
-            scrolling.push(`${name(n)}: ${n.scrollWidth} > ${n.clientWidth} px`);
-    for (const n of el.querySelectorAll('.widget-label, .widget-toggle-button, button, .widget-readout'))
-        if (visible(n) && n.scrollWidth > n.clientWidth + 1) truncated.push(`${name(n)}: ${n.scrollWidth} > ${n.clientWidth} px`);
+        if (visible(n) && scrolls(n)) scrolling.push(`${name(n)}: ${n.scrollWidth} > ${n.clientWidth} px`);
+    for (const n of el.querySelectorAll('.widget-label, .widget-toggle-button, button, .widget-readout, ' +
+                                        '.widget-checkbox label, .widget-checkbox span'))
+        if (visible(n) && wider(n)) truncated.push(`${name(n)}: ${n.scrollWidth} > ${n.clientWidth} px`);
     const bottoms = sel => [...el.querySelectorAll(sel)].filter(visible).map(
         n => [(n.textContent || '').trim().slice(0, 50), Math.round(n.getBoundingClientRect().bottom)]);
     const img = el.querySelector('img.explorer-plot');
@@ -128,7 +130,8 @@ def open_and_run_all(page, lab, path):
     for attempt in range(2):
         run_all(page)
         try:
-            explorer.locator(".explorer-metrics table").wait_for(state="attached", timeout=90_000)
+            # A lesson runs for minutes on a loaded machine (08 on 2 cores shared by 8 engineers: > 90 s).
+            explorer.locator(".explorer-metrics table").wait_for(state="attached", timeout=240_000)
             break
         except PlaywrightTimeout:
             if attempt:

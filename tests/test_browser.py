@@ -89,7 +89,7 @@ def test_variant_explorer_in_lab(lab, browser):
     ship = default_ship()
     nv = variants.trial_metrics(modified(ship, scale={"Nv": 1.05}))
     nv_nr = variants.trial_metrics(modified(ship, scale={"Nv": 1.05, "Nr": 1.05}))
-    drive(browser, lab, lab.write("05_variant_explorer.ipynb", notebook), "variant_explorer",
+    drive(browser, lab, lab.write("05_variant_explorer", notebook), "variant_explorer",
           ("ArrowRight", "ArrowLeft"), [fmt(nv["tactical_diameter_L"], 2), fmt(nv["overshoot_1_deg"], 1)], 1,
           [fmt(nv_nr["tactical_diameter_L"], 2), fmt(nv_nr["overshoot_1_deg"], 1)])
 

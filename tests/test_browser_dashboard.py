@@ -10,11 +10,9 @@ Without Chromium the test skips - except on CI (CI=true).
 """
 import os
 import time
-from pathlib import Path
 from urllib.parse import urlparse
 
 import pytest
-from browser_session import ROOT, scratch_env, start, stop
 from explorer_pages import (
     assert_fits,
     assert_shows,
@@ -38,65 +36,7 @@ CLEANUP_S = 60.0
 PER_PAGE_WARNINGS = ("not trusted", "without encryption", "_xsrf")
 
 
-def kernels_of(pid):
-    """Return the pids of the kernel processes a server process started (its ipykernel children)."""
-    found = []
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            ppid = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
-            command = (entry / "cmdline").read_bytes()
-        except (OSError, IndexError, ValueError):
-            continue
-        if ppid == pid and b"ipykernel" in command:
-            found.append(int(entry.name))
-    return sorted(found)
-
-
-def cpu_ticks(pids):
-    """Return the CPU time (clock ticks) the processes have used so far."""
-    total = 0
-    for pid in pids:
-        try:
-            fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        total += int(fields[11]) + int(fields[12])
-    return total
-
-
-def wait_until_warm(process, log_path, pool, timeout_s=300):
-    """Return once the pool's kernels exist and have finished running the dashboard (idle for 2 s)."""
-    deadline = time.monotonic() + timeout_s
-    last, quiet_since = None, None
-    while time.monotonic() < deadline:
-        kernels = kernels_of(process.pid)
-        if len(kernels) >= pool and "is filled" in log_path.read_text():
-            ticks = cpu_ticks(kernels)
-            if ticks == last:
-                if time.monotonic() - quiet_since >= 2.0:
-                    return kernels
-            else:
-                last, quiet_since = ticks, time.monotonic()
-        time.sleep(0.25)
-    raise TimeoutError(f"the dashboard's kernel pool was not warm within {timeout_s} s")
-
-
-def wait_for_kernels(process, count, timeout_s):
-    """Return (seconds until the server has count kernels, their pids); raise after timeout_s."""
-    start_s = time.monotonic()
-    while time.monotonic() - start_s < timeout_s:
-        kernels = kernels_of(process.pid)
-        if len(kernels) == count:
-            return time.monotonic() - start_s, kernels
-        time.sleep(0.5)
-    raise AssertionError(f"{len(kernels_of(process.pid))} kernels after {timeout_s:.0f} s, expected {count}")
-
-
-def test_dashboard_starts_warm_fits_follows_the_sliders_and_cleans_up(scratch, browser):
-    pytest.importorskip("voila", reason="the demo extra is not installed (pip install -e '.[demo]')")
-    from maneuverlib.course import demo
+def test_dashboard_starts_warm_fits_follows_the_sliders_and_cleans_up(dashboard, browser):
     ship = default_ship()
     variant = variants.trial_metrics(modified(ship, scale={"Nv": 1.05}))
     circle = circle_test(rudder_deg=34, duration_s=_circle_duration(15.0)).metrics
@@ -109,24 +49,16 @@ def test_dashboard_starts_warm_fits_follows_the_sliders_and_cleans_up(scratch, b
             ("06 turning circle", ("ArrowLeft", "ArrowRight"), [f"{circle['advance_m']:.0f} m"]),
             ("07 zig-zag", ("ArrowRight", "ArrowLeft"), [f"{x:.1f}" for x in zigzag["overshoots_deg"]]),
             ("08 course stability", ("ArrowRight", "ArrowLeft"), [f"{curve.loop_width_deg:.2f}"])]
-    from browser_session import free_port
-    port, folder = free_port(), scratch / "voila"
-    notebook = ROOT / "demo" / "dashboard.ipynb"
-    command, env = demo.voila_command(notebook, port, folder)
-    env.update({k: v for k, v in scratch_env(scratch).items() if k in ("HOME", "TMPDIR")})
-    demo.sign(notebook, folder)   # as `make demo` does before it starts Voila
-    log_path = scratch / "voila.log"
-    process, log = start(command, env, log_path, f"http://127.0.0.1:{port}/voila/static/")
     page = browser.new_page()
     outside = []
     page.on("request", lambda request: outside.append(request.url)
             if urlparse(request.url).hostname not in ("127.0.0.1", "localhost") and
             not request.url.startswith(("data:", "blob:")) else None)
     try:
-        wait_until_warm(process, log_path, demo.POOL_SIZE)
+        dashboard.wait_until_warm()
         load = os.getloadavg()[0]
         started = time.perf_counter()
-        page.goto(f"http://127.0.0.1:{port}/", timeout=120_000)
+        page.goto(dashboard.url, timeout=120_000)
         page.locator(".maneuver-explorer img.explorer-plot").first.wait_for(state="visible", timeout=120_000)
         first_view_s = time.perf_counter() - started
         print(f"\ndashboard: first explorer {first_view_s:.2f} s after navigation (load average {load:.1f})")
@@ -156,19 +88,12 @@ def test_dashboard_starts_warm_fits_follows_the_sliders_and_cleans_up(scratch, b
         page.reload(timeout=120_000)
         page.locator(".maneuver-explorer img.explorer-plot").first.wait_for(state="visible", timeout=120_000)
         page.close()
-        cleanup_s, _ = wait_for_kernels(process, demo.POOL_SIZE, CLEANUP_S)
+        cleanup_s = dashboard.wait_for_kernels(dashboard.pool_size, CLEANUP_S)
         print(f"dashboard: the closed pages' kernels were shut down {cleanup_s:.1f} s after the close")
     finally:
         if not page.is_closed():
             page.close()
-        kernels = kernels_of(process.pid)
-        stop(process, log)
-        for pid in kernels:   # a kernel the server did not stop in time
-            try:
-                os.kill(pid, 9)
-            except ProcessLookupError:
-                pass
     assert not outside, f"the dashboard fetched from outside 127.0.0.1: {outside}"
-    text = log_path.read_text()
+    text = dashboard.log_path.read_text()
     warned = [line for line in text.splitlines() if any(w in line for w in PER_PAGE_WARNINGS)]
     assert not warned, f"per-page warnings in the dashboard's log: {warned[:3]}"

@@ -1,29 +1,26 @@
 """The instructor explorers without a browser: numbers equal the library's, every slider value runs,
 errors replace the plot, the plot keeps its size, and reset / keep / presets do what they say."""
 import math
-import struct
 
+import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from helpers import png_size
 from matplotlib.lines import Line2D
+from matplotlib.text import Text
 
 from maneuverlib import circle_test, neutral_rudder, straight_run, zigzag_test
-from maneuverlib.ship import default_ship
 from maneuverlib.abs_model import prepare
-from maneuverlib.maneuvers import _initial_state
+from maneuverlib.maneuvers import initial_state
 from maneuverlib.rudder import SteeringGear
+from maneuverlib.ship import default_ship
 from maneuverlib.simulate import Phase, Trajectory, run_phase
 from maneuverlib.teach import explorers as widgets
 from maneuverlib.units import knots_to_m_s
 
 ALL = [widgets.RunExplorer, widgets.CircleExplorer, widgets.ZigzagExplorer, widgets.VariantExplorer]
 DASHBOARD = [*ALL, widgets.StabilityExplorer]
-
-
-def png_size(data):
-    """Return (width, height) in px of PNG bytes."""
-    return struct.unpack(">II", data[16:24])
 
 
 def slider_values(slider, sample=20, coarse=40):
@@ -196,10 +193,10 @@ def test_run_explorer_neutral_rudder_preset_and_library_numbers(explorers):
 
 def test_run_explorer_execute_time_continues_the_straight_run():
     ship = default_ship()
-    result = widgets.fixed_rudder_run(ship, rudder_deg=10.0, duration_s=800.0, execute_s=100.0, rate_deg_s=2.0)
+    result = straight_run(ship, rudder_deg=10.0, duration_s=800.0, execute_s=100.0, rate_deg_s=2.0)
     model, u_c, gear = prepare(ship), knots_to_m_s(15.0), SteeringGear(2.0)
     trajectory = Trajectory()
-    t, state, _ = run_phase(model, trajectory, 0.0, _initial_state(u_c), Phase(100.0, u_c, 0.0, gear))
+    t, state, _ = run_phase(model, trajectory, 0.0, initial_state(u_c), Phase(100.0, u_c, 0.0, gear))
     _, state, _ = run_phase(model, trajectory, t, state, Phase(800.0, u_c, math.radians(10.0), gear))
     m = result.metrics
     np.testing.assert_allclose([m["u_m_s"], m["v_m_s"], math.radians(m["r_deg_s"]), m["x0_m"], m["y0_m"],
@@ -279,3 +276,45 @@ def test_presentation_toggle_switches_type_sizes_and_keeps_the_numbers():
     assert explorer.metrics.value == before and png_size(explorer.image.value) == explorer.size_px
     explorer.set_present(False)
     assert not explorer.projector.value and "present" not in explorer.widget._dom_classes
+
+
+def _collisions(explorer):
+    """Return the tick labels that touch a neighbour and the texts that reach outside the figure."""
+    explorer._background = None   # a full draw: the ticks of the current limits
+    with matplotlib.rc_context(explorer.rc):
+        explorer._render()
+    renderer = explorer.canvas.get_renderer()
+    found, hidden = [], set()
+    for ax in explorer.figure.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            def in_view(t, ax=ax, axis=axis):
+                x, y = t.get_position()
+                low, high = sorted(ax.get_xlim() if axis is ax.xaxis else ax.get_ylim())
+                return low <= (x if axis is ax.xaxis else y) <= high
+            labels = [t for t in axis.get_ticklabels() if t.get_visible() and t.get_text()]
+            hidden.update(id(t) for t in labels if not in_view(t))   # not drawn
+            boxes = [(t.get_window_extent(renderer), t.get_text()) for t in labels if in_view(t)]
+            boxes.sort(key=lambda b: (b[0].x0, b[0].y0))
+            for (a, ta), (b, tb) in zip(boxes, boxes[1:]):
+                if a.padded(2).overlaps(b):
+                    found.append(f"tick labels {ta!r} and {tb!r} collide")
+    figure_box = explorer.figure.bbox
+    for text in explorer.figure.findobj(Text):
+        if text.get_visible() and text.get_text().strip() and id(text) not in hidden:
+            box = text.get_window_extent(renderer)
+            if box.x0 < figure_box.x0 - 1 or box.x1 > figure_box.x1 + 1 or box.y0 < -1 or box.y1 > figure_box.y1 + 1:
+                found.append(f"text {text.get_text()!r} reaches outside the figure")
+    return found
+
+
+@pytest.mark.parametrize("cls", DASHBOARD)
+def test_no_tick_labels_collide_and_no_text_is_cut_in_presentation_mode(cls):
+    explorer = cls(present=True)
+    found = []
+    for key, control in explorer.controls.items():
+        values = slider_values(control, sample=5, coarse=5) if hasattr(control, "step") else [not control.value] \
+            if isinstance(control.value, bool) else []
+        for value in values:
+            explorer.set_values(**dict(explorer.defaults, **{key: value}))
+            found += [f"{key} = {value}: {problem}" for problem in _collisions(explorer)]
+    assert not found, "\n".join(found[:8])

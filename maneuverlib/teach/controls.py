@@ -22,9 +22,9 @@ FONT_PX = {False: 14, True: 17}        # the HTML: controls, metrics, verdicts
 NOTE_PX = {False: 12, True: 16}        # notes, the status line, lists beside the controls
 TITLE_PX = {False: 15, True: 19}
 PRESENT_MIN_PX = 16
-COLUMN_PX = {False: 400, True: 460}    # the controls column
-LABEL_PX = {False: 165, True: 220}     # the description of a slider, a toggle
-SLIDER_PX = {False: 390, True: 450}
+COLUMN_PX = {False: 400, True: 445}    # the controls column
+LABEL_PX = {False: 165, True: 210}     # the description of a slider, a toggle
+SLIDER_PX = {False: 390, True: 435}
 BUTTON_PX = {False: 100, True: 125}    # a toggle's button ("starboard" in full)
 GAP_PX = 12
 MIN_SCALE = 0.92   # the plot may shrink this far beside the controls before they move above it
@@ -84,7 +84,7 @@ def error_html(error):
 
 def note_html(text):
     """Return an HTML note (small type in the notebook, 16 px on the projector); text is HTML."""
-    return f"<div class='explorer-note'>{text}</div>"
+    return f"<div class='explorer-aside'>{text}</div>"
 
 
 def table_html(rows, caption, kept_rows=None, headers=("this run", "kept")):
@@ -123,7 +123,7 @@ def explorer_css(scope, plot_px, present, metrics_beside_plot=False):
     width, height = plot_px
     column, px, note, title = COLUMN_PX[present], FONT_PX[present], NOTE_PX[present], TITLE_PX[present]
     wide = column + GAP_PX + int(MIN_SCALE * width)   # the narrowest area that keeps the plot beside
-    beside = column + GAP_PX + 380                      # ... that keeps the numbers beside the controls
+    beside = column + GAP_PX + 360                      # ... that keeps the numbers beside the controls
     areas = '"controls plot" "controls metrics"' if metrics_beside_plot else '"controls plot" "metrics plot"'
     s = f".maneuver-explorer.{scope}"
     text = ", ".join(f"{s} {part}" for part in (
@@ -150,7 +150,7 @@ def explorer_css(scope, plot_px, present, metrics_beside_plot=False):
             f"text-align: center}} "
             f"{text} {{font-size: {px}px}} "
             f"{s} .explorer-title {{font-size: {title}px; font-weight: bold; line-height: 1.3}} "
-            f"{s} .explorer-note, {s} .explorer-status, {s} .explorer-list, {s} .explorer-metrics small "
+            f"{s} .explorer-aside, {s} .explorer-status, {s} .explorer-list, {s} .explorer-metrics small "
             f"{{font-size: {note}px; line-height: 1.3}} "
             f"{s} .explorer-status {{color: #777}} "
             f"{s} .explorer-verdict {{line-height: 1.35}} "

@@ -30,6 +30,7 @@ import numpy as np
 from IPython.display import display
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 from PIL import Image
 
 from ..ship import ship_or_default
@@ -324,6 +325,8 @@ class Explorer:
 def track_axes(ax):
     """Set up an Axes for tracks: east horizontal, north vertical, equal aspect."""
     ax.set_aspect("equal", adjustable="datalim")
+    # At most 5 ticks across: "−1500" labels of projector type side by side on a narrow axis collide.
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
     ax.set_xlabel("east y0 [m]")
     ax.set_ylabel("north x0 [m]")
     ax.grid(True, alpha=0.3)

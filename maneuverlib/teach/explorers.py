@@ -6,7 +6,7 @@ One module per family: :mod:`.run_explorer` (04), :mod:`.variant_explorer` (05),
 *projector* toggle (presentation mode) and lays itself out to the width of the output area.
 """
 from .explorer_base import COALESCE_S, EXPECTED_ERRORS, IMO_COLOR, KEPT_COLOR, Explorer
-from .run_explorer import RunExplorer, fixed_rudder_run
+from .run_explorer import RunExplorer
 from .stability_explorer import StabilityExplorer
 from .trial_explorers import MEANINGFUL_OVERSHOOT_DEG, CircleExplorer, ZigzagExplorer
 from .variant_explorer import GROUP_NAMES, VARIANT_METRIC_NAMES, VariantExplorer
@@ -15,4 +15,4 @@ ALL = (RunExplorer, VariantExplorer, CircleExplorer, ZigzagExplorer, StabilityEx
 
 __all__ = ["ALL", "COALESCE_S", "EXPECTED_ERRORS", "IMO_COLOR", "KEPT_COLOR", "MEANINGFUL_OVERSHOOT_DEG",
            "GROUP_NAMES", "VARIANT_METRIC_NAMES", "CircleExplorer", "Explorer", "RunExplorer", "StabilityExplorer",
-           "VariantExplorer", "ZigzagExplorer", "fixed_rudder_run"]
+           "VariantExplorer", "ZigzagExplorer"]

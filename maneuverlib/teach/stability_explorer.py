@@ -9,9 +9,9 @@ classic spiral diagram (yaw rate to port against rudder to port), used by the no
 import numpy as np
 from matplotlib.patches import Rectangle
 
-from ..course_stability import steady_turn_curve
 from ..linear import stability_index
 from ..ship import modified, ship_or_default
+from ..steady_turn import steady_turn_curve
 from . import controls as ui
 from .explorer_base import Explorer, KeptLines, legend_above
 
@@ -168,8 +168,8 @@ class StabilityExplorer(Explorer):
         # Always two fold rows, so that the table keeps its height while the loop closes.
         for k in (1, 2):
             fold = folds[k - 1] if k <= len(folds) else None
-            rows.append((f"fold {k}: δ [deg], r [deg/s]",
-                         "—" if fold is None else f"{ui.number(fold.rudder_deg, 2)}, {ui.number(fold.yaw_rate_deg_s, 3)}"))
+            value = "—" if fold is None else f"{ui.number(fold.rudder_deg, 2)}, {ui.number(fold.yaw_rate_deg_s, 3)}"
+            rows.append((f"fold {k}: δ [deg], r [deg/s]", value))
         rates = ", ".join(ui.number(round(r, 3) + 0.0, 3) for r in curve.zero_rudder_deg_s)  # no "−0.000"
         rows.append(("r at zero rudder [deg/s]", rates or "none"))
         note = ui.note_html("solid: steady turns a fixed rudder holds; dashed: unstable ones it cannot. "

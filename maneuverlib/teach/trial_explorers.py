@@ -148,7 +148,7 @@ class ZigzagExplorer(Explorer):
         return presets
 
     def build(self, figure):
-        figure.subplots_adjust(left=0.13, right=0.98, bottom=0.12)
+        figure.subplots_adjust(left=0.13, right=0.95, bottom=0.12)  # room for the last time label
         ax = self.ax = figure.add_subplot()
         self.kept_heading = KeptLines(ax, 1)
         self.heading_line, = ax.plot([], [], color="C0", lw=2.0, label="heading change (+ = port)")

@@ -2,7 +2,6 @@
 compared with the default ship."""
 import ipywidgets as widgets
 import numpy as np
-from matplotlib.ticker import MaxNLocator
 
 from .. import variants
 from ..maneuvers import circle_test
@@ -46,17 +45,19 @@ class VariantExplorer(Explorer):
             if key.startswith("off_"):
                 names = ", ".join(DERIVATIVE_GROUPS[key[4:]])
                 control.add_class("explorer-inline")
-                control.layout = widgets.Layout(width="40%", margin="1px 0 1px 4px")
+                control.layout = widgets.Layout(width="auto", margin="1px 8px 1px 4px", flex="0 0 auto")
                 rows.append(widgets.HBox([control, widgets.HTML(f"<div class='explorer-list' style='color:#555'>"
-                                                                f"{names}</div>", layout=widgets.Layout(width="58%"))]))
+                                                                f"{names}</div>", layout=widgets.Layout(flex="1 1 0"))]))
             else:
                 rows.append(control)
         return rows
 
     def build(self, figure):
-        figure.subplots_adjust(left=0.14, right=0.97, bottom=0.15, wspace=0.3)
+        figure.subplots_adjust(left=0.14, right=0.94, bottom=0.15, wspace=0.3)
         self.ax_track, self.ax_bars = figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.15, 1]})
         track_axes(self.ax_track)
+        # A narrow panel beside the bars: three east labels; the bars' scale runs to ±10000 %.
+        self.ax_track.xaxis.set_major_locator(MaxNLocator(nbins=3, steps=[1, 2, 2.5, 5, 10]))
         s = self._default_circle.series
         self.kept_track = KeptLines(self.ax_track, 1)
         self.ax_track.plot(s["y0_m"], s["x0_m"], color="k", ls=":", lw=1.5, label="default")
@@ -76,6 +77,7 @@ class VariantExplorer(Explorer):
         self.ax_bars.set_ylim(y[-1] - 0.6, y[0] + 1.3)
         self.ax_bars.axvline(0, color="k", lw=0.8)
         self.ax_bars.set(xlabel="change from default [%]")
+        self.ax_bars.xaxis.set_major_locator(MaxNLocator(nbins=2, symmetric=True))
         self.ax_bars.grid(True, axis="x", alpha=0.3)
         self.animate(*self.kept_track.lines, self.track_line, *self.bars)
         self.scaled_axes = [self.ax_track, self.ax_bars]
