@@ -150,7 +150,8 @@ def main():
     print("\ncircle plot to PNG, median ms")
     for name, ms in rendering.items():
         print(f"  {name:<40} {ms:7.1f}")
-    latency = Path(__file__).resolve().parent.parent / "artifacts" / "browser_latency.txt"
+    artifacts = Path(__file__).resolve().parent.parent / "artifacts"
+    latency = artifacts / "browser_latency.txt"
     if latency.exists():   # written by tests/test_browser_latency.py (a real browser, under load)
         print(f"\nexplorers in the browser, last run of tests/test_browser_latency.py, ms\n{latency.read_text()}")
     else:

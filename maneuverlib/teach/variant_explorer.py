@@ -2,6 +2,7 @@
 compared with the default ship."""
 import ipywidgets as widgets
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 from .. import variants
 from ..maneuvers import circle_test
@@ -46,8 +47,9 @@ class VariantExplorer(Explorer):
                 names = ", ".join(DERIVATIVE_GROUPS[key[4:]])
                 control.add_class("explorer-inline")
                 control.layout = widgets.Layout(width="auto", margin="1px 8px 1px 4px", flex="0 0 auto")
-                rows.append(widgets.HBox([control, widgets.HTML(f"<div class='explorer-list' style='color:#555'>"
-                                                                f"{names}</div>", layout=widgets.Layout(flex="1 1 0"))]))
+                names_html = widgets.HTML(f"<div class='explorer-list' style='color:#555'>{names}</div>",
+                                          layout=widgets.Layout(flex="1 1 0"))
+                rows.append(widgets.HBox([control, names_html]))
             else:
                 rows.append(control)
         return rows
