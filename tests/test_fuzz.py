@@ -395,7 +395,8 @@ def test_cli(argv, capsys):
 def test_fuzz_covers_every_trial():
     covered = {"straight_run", "circle_test", "zigzag_test", "initial_turning_test", "crash_stop_test",
                "neutral_rudder"}
+    helpers = {"trial_setup", "initial_state", "environment_setting"}  # shared by the trial modules, not trials
     public = {name for name, f in inspect.getmembers(maneuvers, inspect.isfunction)
-              if not name.startswith("_") and f.__module__ == maneuvers.__name__}
+              if not name.startswith("_") and f.__module__ == maneuvers.__name__} - helpers
     assert public <= covered | {"circle_test"}, public - covered
     assert math.isfinite(maneuvers.TURN_LIMIT_LV)
