@@ -95,7 +95,7 @@ def test_no_module_imports_a_higher_layer():
 
 
 # Being made public by their owners' issues (22: the self-check engine; 25: the widget helpers).
-PENDING = {("maneuverlib.teach.stability_check", "maneuverlib.teach.selfcheck._compare")} | {
+PENDING = {
     ("maneuverlib.teach.stability_explorer", f"maneuverlib.teach.explorers.{name}")
     for name in ("_checkbox", "_KeptLines", "_legend_above", "_number", "_slider")}
 
