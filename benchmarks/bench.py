@@ -1,16 +1,32 @@
-"""Benchmarks of the model, the trials and the explorers: `make bench` (or `python benchmarks/bench.py`).
+"""Benchmarks of the model, the trials, the explorers and the course tooling: `make bench`.
+
+    python benchmarks/bench.py [--profile] [--grading] [--site]
 
 Reports medians of repeated timings - wall clock and, because the course's machines are shared,
-also the process's CPU time - and checks in the same run that the timed trials' metrics agree with
-a tight-tolerance run to 1e-4 (relative). The explorer figures are the kernel side of one slider
-move: the trial, moving the artists and the PNG the browser receives.
-"""
-import contextlib
-import io
-import statistics
-import sys
-import time
+also the process's CPU time - and, for the circle and the zig-zag, the ratio to the naive reference
+(benchmarks/naive.py) timed in the same run: a loaded machine slows both alike. It checks in the same
+run that the timed trials' metrics agree with a tight-tolerance run to 1e-4 (relative). The explorer
+figures are the kernel side of one slider move: the trial, moving the artists and the PNG the
+browser receives. The direct and reverse spirals come from benchmarks/bench_stability.py.
 
+``--profile`` prints where a turning circle's time goes; ``--grading`` times nbgrader's autograde
+per student (about a minute); ``--site`` times the whole `make site` build (several minutes).
+"""
+import argparse
+import contextlib
+import cProfile
+import io
+import os
+import pstats
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import bench_stability
+import naive
 import numpy as np
 
 from maneuverlib import circle_test, default_ship, knots_to_m_s, prepare, straight_run, zigzag_test
@@ -112,6 +128,69 @@ def circle_rendering(repeats=10):
              ("persistent canvas, cached background", blit))}
 
 
+def circle_profile(repeats=20, top=12):
+    """Return the text of a profile of repeats turning circles: the functions with the most own time,
+    and the share of the circle spent inside scipy's RK45 steps (the floor of this design)."""
+    ship = default_ship()
+    circle_test(ship)
+    profile = cProfile.Profile()
+    profile.enable()
+    for _ in range(repeats):
+        circle_test(ship)
+    profile.disable()
+    stats = pstats.Stats(profile)
+    total = stats.total_tt
+    step = next(v[3] for k, v in stats.stats.items() if k[2] == "step" and k[0].endswith("base.py"))
+    rhs = next(v[3] for k, v in stats.stats.items() if k[2] == "rhs" and k[0].endswith("abs_model.py"))
+    out = io.StringIO()
+    pstats.Stats(profile, stream=out).sort_stats("tottime").print_stats(top)
+    lines = [line for line in out.getvalue().splitlines() if line.strip()][-(top + 1):]
+    summary = (f"circle profile ({repeats} runs): scipy's RK45 steps {100 * step / total:.0f} % of the time, "
+               f"of which the model's right-hand side {100 * rhs / total:.0f} % (its stepping overhead the rest); "
+               f"everything else (events, dense output, metrics) {100 * (1 - step / total):.0f} %")
+    return summary + "\n" + "\n".join(lines)
+
+
+def stability():
+    """Return the course-stability figures of benchmarks/bench_stability.py (spirals, pull-out)."""
+    return bench_stability.run()
+
+
+def autograde_per_student(students=4):
+    """Return (seconds per student, seconds of generate_assignment) of nbgrader on notebooks 01 and 06:
+    a scratch course, the release handed in unchanged by `students` students, one autograde."""
+    from maneuverlib.course.student import build_nbgrader_source
+    exe = Path(sys.executable).parent / "nbgrader"
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+    with tempfile.TemporaryDirectory() as scratch:
+        course = Path(scratch) / "course"
+        build_nbgrader_source(course / "source" / "ps1", names=["01_free_fall.ipynb", "06_circle_test.ipynb"])
+        (course / "nbgrader_config.py").write_text(
+            f"c = get_config()\nc.CourseDirectory.root = {str(course)!r}\n"
+            f"c.CourseDirectory.db_url = 'sqlite:///{course / 'gradebook.db'}'\n"
+            f"c.Exchange.root = {str(Path(scratch) / 'exchange')!r}\n"
+            "c.ExecutePreprocessor.kernel_name = 'python3'\n", encoding="utf-8")
+
+        def nbgrader(*args):
+            start = time.perf_counter()
+            subprocess.run([str(exe), *args], cwd=course, env=env, check=True, capture_output=True, timeout=900)
+            return time.perf_counter() - start
+        generate = nbgrader("generate_assignment", "ps1", "--force")
+        for k in range(students):
+            target = course / "submitted" / f"student{k}" / "ps1"
+            target.mkdir(parents=True)
+            for path in (course / "release" / "ps1").glob("*.ipynb"):
+                (target / path.name).write_bytes(path.read_bytes())
+        return nbgrader("autograde", "ps1", "--force") / students, generate
+
+
+def site_build_s():
+    """Return the seconds of the whole `make site` build (every notebook executed) into a scratch folder."""
+    from maneuverlib.course.site import build_site
+    with tempfile.TemporaryDirectory() as scratch:
+        return build_site(Path(scratch) / "site").seconds
+
+
 def run():
     """Return a dict of benchmark figures."""
     ship = default_ship()
@@ -128,6 +207,16 @@ def run():
         wall, cpu, _ = timings(func, 21)
         figures[f"{name}_ms"] = 1e3 * wall
         figures[f"{name}_cpu_ms"] = 1e3 * cpu
+    duration = circle_test(ship).settings["duration_s"]
+    for name, func in (("naive_circle", lambda: naive.circle(ship, duration)),
+                       ("naive_zigzag_10_10", lambda: naive.zigzag(ship))):
+        wall, cpu, _ = timings(func, 5)
+        figures[f"{name}_ms"] = 1e3 * wall
+        figures[f"{name}_cpu_ms"] = 1e3 * cpu
+    figures["circle_speedup_vs_naive_cpu"] = figures["naive_circle_cpu_ms"] / figures["circle_test_cpu_ms"]
+    figures["zigzag_speedup_vs_naive_cpu"] = figures["naive_zigzag_10_10_cpu_ms"] / figures["zigzag_10_10_cpu_ms"]
+    figures["naive_circle_vs_library_rel"] = _max_relative_difference(
+        naive.circle(ship, duration), {k: v for k, v in circle_test(ship).metrics.items() if "steady" not in k})
     figures["circle_vs_tight_rel"] = _max_relative_difference(circle_test(ship).metrics,
                                                               circle_test(ship, **TIGHT).metrics)
     figures["zigzag_vs_tight_rel"] = _max_relative_difference(zigzag_test(ship).metrics,
@@ -138,17 +227,33 @@ def run():
     return figures, updates, rendering
 
 
-def main():
+def main(argv=None):
     """Print the benchmark figures; fail (exit 1) if a trial disagrees with its tight run by > 1e-4."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--profile", action="store_true", help="also profile the turning circle")
+    parser.add_argument("--grading", action="store_true", help="also time nbgrader's autograde (about 1 min)")
+    parser.add_argument("--site", action="store_true", help="also time the whole `make site` (minutes)")
+    args = parser.parse_args(argv)
+    print(f"load average (1, 5, 15 min): {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     figures, updates, rendering = run()
     for key, value in figures.items():
-        print(f"{key:<28} {value:10.4g}")
+        print(f"{key:<32} {value:10.4g}")
     print("\nexplorer update (kernel side)   median ms   CPU ms   max ms   full redraws / 15")
     for name, (wall, cpu, worst, redraws) in updates.items():
         print(f"{name:<30} {wall:9.1f} {cpu:8.1f} {worst:8.1f} {redraws:8d}")
     print("\ncircle plot to PNG, median ms")
     for name, ms in rendering.items():
         print(f"  {name:<40} {ms:7.1f}")
+    print("\ncourse stability (benchmarks/bench_stability.py)")
+    for key, value in stability().items():
+        print(f"  {key:<32} {value:10.4g}")
+    if args.grading:
+        per_student, generate = autograde_per_student()
+        print(f"\nnbgrader: generate_assignment {generate:.1f} s, autograde {per_student:.1f} s per student")
+    if args.site:
+        print(f"\nmake site (every notebook executed): {site_build_s():.0f} s")
+    if args.profile:
+        print("\n" + circle_profile())
     ok = figures["circle_vs_tight_rel"] < AGREEMENT and figures["zigzag_vs_tight_rel"] < AGREEMENT
     print("\nmetrics agree with the tight-tolerance runs to 1e-4" if ok else
           "\nWARNING: metrics differ from the tight-tolerance runs by more than 1e-4")

@@ -86,12 +86,18 @@ class TrialResult:
     turn_side: str = ""
 
 
+@functools.lru_cache(maxsize=16)
+def _prepared(ship):
+    """Return prepare(ship), once per ship: inverting the mass matrix was about 2 % of a turning circle."""
+    return prepare(ship)
+
+
 def _setup(ship, speed_kn, rate_deg_s):
     """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs."""
     ship = ship_or_default(ship)
     speed = validate.speed_kn("speed_kn", speed_kn)
     gear = SteeringGear(rate_deg_s=rate_deg_s)
-    return ship, prepare(ship), knots_to_m_s(speed), gear
+    return ship, _prepared(ship), knots_to_m_s(speed), gear
 
 
 def _l_over_v(ship, u_c):

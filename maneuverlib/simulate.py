@@ -10,7 +10,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-from scipy.integrate import quad, solve_ivp
+from scipy.integrate import RK45, DenseOutput, OdeSolution, quad
+from scipy.integrate._ivp.rk import RkDenseOutput
+from scipy.optimize import brentq
 
 from .abs_model import STATE_NAMES, ModelValidityError
 
@@ -18,6 +20,7 @@ from .abs_model import STATE_NAMES, ModelValidityError
 # well under 0.1 % (tests/test_maneuvers.py tightens them tenfold and checks).
 RTOL, ATOL = 1e-6, 1e-8
 U_MIN_M_S = 0.01  # below this surge speed the simulation stops: the model needs u > 0
+_EPS = np.finfo(float).eps
 
 
 @dataclass(frozen=True)
@@ -98,15 +101,6 @@ def to_frame(t, states):
     }, index=pd.Index(t, name="t_s"))
 
 
-def _scipy_event(fn, direction, terminal):
-    """Wrap fn(t, state) as a solve_ivp event (solve_ivp also passes the rhs arguments)."""
-    def event(t, y, *args):
-        return fn(t, y)
-    event.direction = direction
-    event.terminal = terminal
-    return event
-
-
 @dataclass(frozen=True)
 class Phase:
     """One phase of a maneuver: a constant rudder command (rad) and command speed u_c (m/s) until
@@ -126,6 +120,94 @@ class Phase:
     max_step: float = math.inf
 
 
+def _found(g, g_new, direction):
+    """Return whether an event went from g to g_new through zero in its direction (as solve_ivp)."""
+    if direction > 0:
+        return g <= 0 <= g_new
+    if direction < 0:
+        return g >= 0 >= g_new
+    return g <= 0 <= g_new or g >= 0 >= g_new
+
+
+def _root(fn, dense, t_old, t):
+    """Return the time in [t_old, t] where fn(t, dense(t)) is zero (brentq to 4 eps, as solve_ivp)."""
+    return brentq(lambda s: fn(s, dense(s)), t_old, t, xtol=4 * _EPS, rtol=4 * _EPS)
+
+
+class _StepOutput(DenseOutput):
+    """The dense output of one RK45 step, built the first time it is evaluated: most steps of a
+    trial never are (its metrics come from events and the last state), and building each one cost
+    about a twentieth of a trial. Evaluated, it is scipy's own interpolant of the step."""
+
+    def __init__(self, t_old, t, y_old, stages):
+        super().__init__(t_old, t)
+        self._args, self._stages, self._dense = (t_old, t, y_old), stages, None
+
+    def _built(self):
+        if self._dense is None:
+            self._dense = RkDenseOutput(*self._args, self._stages.T.dot(RK45.P))
+        return self._dense
+
+    def __call__(self, t):
+        """Return the state at t; a float t (the event search's) takes a shorter path to the same numbers."""
+        if type(t) is not float:
+            return super().__call__(t)
+        dense = self._built()
+        x = (t - self.t_old) / dense.h
+        powers = [x]
+        for _ in range(dense.order):
+            powers.append(powers[-1] * x)  # x, x^2, ... as scipy's cumulative product
+        y = dense.h * np.dot(dense.Q, np.array(powers))
+        y += dense.y_old
+        return y
+
+    def _call_impl(self, t):
+        return self._built()._call_impl(t)
+
+
+def _integrate(model, t0, state0, t_end, args, watch, terminal, rtol, atol, max_step):
+    """Step scipy's RK45 from (t0, state0) towards t_end; return (OdeSolution, t, state, hits, ended).
+
+    What solve_ivp does with dense output and events, without its per-step bookkeeping: the same
+    solver, the same steps, the same dense output and the same brentq root for a crossing (so the
+    same numbers), but each event is one plain call per step. ``watch`` and ``terminal`` are lists of
+    (fn, direction); hits[i] lists the (t, state) of watch[i]; ``ended`` is the index of the terminal
+    event that ended the run, or None.
+    """
+    u_c, rate = args
+    rhs = model.rhs
+    solver = RK45(lambda t, y: rhs(t, y, u_c, rate), t0, state0, t_end, rtol=rtol, atol=atol,
+                  max_step=max_step)
+    events = [*watch, *terminal]
+    n_watch = len(watch)
+    g = [fn(t0, state0) for fn, _ in events]
+    ts, interpolants, hits = [t0], [], [[] for _ in watch]
+    t, state, ended = t0, state0, None
+    while True:
+        message = solver.step()
+        if solver.status == "failed":
+            raise RuntimeError(f"integration failed at t = {solver.t:.2f} s: {message}")
+        t_old, t, state = solver.t_old, solver.t, solver.y
+        dense = _StepOutput(t_old, t, solver.y_old, solver.K.copy())
+        interpolants.append(dense)
+        g_new = [fn(t, state) for fn, _ in events]
+        active = [i for i, (a, b, (_, d)) in enumerate(zip(g, g_new, events)) if _found(a, b, d)]
+        if active:
+            found = sorted((_root(events[i][0], dense, t_old, t), i) for i in active)
+            for root, i in found:
+                if i >= n_watch:  # the first terminal event ends the run; later crossings are not reached
+                    t, state, ended = root, dense(root), i - n_watch
+                    break
+                hits[i].append((root, dense(root)))
+        g = g_new
+        if t == ts[-1]:  # a terminal event right at the start of the step: nothing new (as solve_ivp)
+            interpolants.pop()
+        else:
+            ts.append(t)
+        if ended is not None or solver.status == "finished":
+            return OdeSolution(ts, interpolants), float(t), np.array(state, dtype=float), hits, ended
+
+
 def run_phase(model, trajectory, t0, state0, phase, rtol=RTOL, atol=ATOL):
     """Integrate a Phase from (t0, state0); return ``(t, state, stopped)`` at its end.
 
@@ -137,33 +219,32 @@ def run_phase(model, trajectory, t0, state0, phase, rtol=RTOL, atol=ATOL):
     command, gear, watch, stop = phase.command_rad, phase.gear, tuple(phase.watch), phase.stop
     if math.isinf(gear.rate_rad_s):
         state[6] = command
+    watched = [(c.fn, c.direction) for c in watch]
+    at_rest = (lambda _t, y: y[0] - U_MIN_M_S, -1)
     t = t0
     while t < phase.t_end:
         gap = command - state[6]
         ramping = abs(gap) > 1e-12
         rate = math.copysign(gear.rate_rad_s, gap) if ramping else 0.0
-        events = [_scipy_event(c.fn, c.direction, False) for c in watch]
-        events.append(_scipy_event(lambda _t, y: y[0] - U_MIN_M_S, -1, True))
+        terminal = [at_rest]
         if stop is not None:
-            events.append(_scipy_event(stop.fn, stop.direction, True))
+            terminal.append((stop.fn, stop.direction))
         if ramping:
-            events.append(_scipy_event(lambda _t, y: y[6] - command, 0, True))
-        sol = solve_ivp(model.rhs, (t, phase.t_end), state, args=(phase.u_c, rate), events=events,
-                        dense_output=True, rtol=rtol, atol=atol, max_step=phase.max_step)
-        if sol.status == -1:
-            raise RuntimeError(f"integration failed at t = {sol.t[-1]:.2f} s: {sol.message}")
-        trajectory.pieces.append((t, float(sol.t[-1]), sol.sol))
-        for c, times, states in zip(watch, sol.t_events, sol.y_events):
-            trajectory.crossings.setdefault(c.name, []).extend(zip(times, states))
-        t, state = float(sol.t[-1]), sol.y[:, -1].copy()
-        if len(sol.t_events[len(watch)]):
+            terminal.append((lambda _t, y: y[6] - command, 0))
+        sol, t_new, state, hits, ended = _integrate(model, t, state, phase.t_end, (phase.u_c, rate), watched,
+                                                    terminal, rtol, atol, phase.max_step)
+        trajectory.pieces.append((t, t_new, sol))
+        for c, found in zip(watch, hits):
+            trajectory.crossings.setdefault(c.name, []).extend(found)
+        t = t_new
+        if ended == 0:
             if phase.end_at_rest:
                 return t, state, True
             raise ModelValidityError(
                 f"surge speed fell to {U_MIN_M_S} m/s at t = {t:.1f} s: the ship has stopped, and "
                 f"the ABS model is valid only for u > 0 (no astern motion); the simulation ends here")
-        if stop is not None and len(sol.t_events[len(watch) + 1]):
+        if stop is not None and ended == 1:
             return t, state, True
-        if ramping and sol.status == 1:
+        if ramping and ended is not None:
             state[6] = command  # the gear stops exactly at the command
     return t, state, False
