@@ -1,7 +1,12 @@
-"""Assignment M3: `make report` writes an HTML report without code that needs no network, and its PDF."""
+"""Assignment M3: `make report` writes an HTML report without code that needs no network, and its PDF.
+
+The report is built from the notebook's executed copy of this test run (tests/executed.py): the
+notebook test runs m3 anyway, and the report's own work is the conversion."""
+import copy
 import re
 
 import pytest
+from executed import executed_notebook
 from offline_browser import CHROMIUM, offline_page, rendered, require_browser
 
 from maneuverlib.cli import main
@@ -11,8 +16,10 @@ from maneuverlib.course.report import build_report
 
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
-    """The report built once for the whole file (running the notebook is the slow part)."""
-    return build_report(tmp_path_factory.mktemp("report"), pdf=CHROMIUM is not None)
+    """The report built once for the whole file, from the run's executed m3 notebook."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(report, "execute", lambda path, timeout_s=300: copy.deepcopy(executed_notebook(path)))
+        return build_report(tmp_path_factory.mktemp("report"), pdf=CHROMIUM is not None)
 
 
 @pytest.fixture(scope="module")
@@ -20,12 +27,14 @@ def html(built):
     return built.html.read_text(encoding="utf-8")
 
 
+@pytest.mark.slow
 def test_report_builds_html_without_code(html):
     assert "Executive summary" in html and "All criteria are met" in html
     assert "turning: tactical diameter" in html         # the IMO table is in it
     assert "import math" not in html and "def " not in html and "display(" not in html
 
 
+@pytest.mark.slow
 def test_report_tables_have_plain_headers_with_units(html):
     for header in ("tactical diameter [m]", "time to 90° [s]", "drag along the path [% of R]", "Limit", "Unit"):
         assert header in html
@@ -33,12 +42,14 @@ def test_report_tables_have_plain_headers_with_units(html):
         assert python_name not in html
 
 
+@pytest.mark.slow
 def test_report_html_loads_no_script_from_the_network(built, html):
     assert re.findall(r'(?:src|href)="https?://[^"]*"', html) == []
     assert 'src="mathjax/tex-mml-chtml.js"' in html
     assert (built.html.parent / "mathjax" / "tex-mml-chtml.js").is_file()
 
 
+@pytest.mark.slow
 def test_report_math_renders_offline_with_no_raw_dollar(built):
     with offline_page() as (page, blocked):
         equations, text, images = rendered(page, built.html.resolve().as_uri())
@@ -48,6 +59,7 @@ def test_report_math_renders_offline_with_no_raw_dollar(built):
     assert images >= 1             # the trial figure
 
 
+@pytest.mark.slow
 def test_report_pdf_has_pages(built):
     require_browser()
     data = built.pdf.read_bytes()

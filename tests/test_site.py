@@ -2,15 +2,18 @@
 
 The test builds the site with every notebook as a page (so every page's markdown goes through the
 builder) but executes only the lesson it opens, 06 (math, tables, figures and an explorer), to keep
-the suite short; `make site` executes them all. A local HTTP server serves the HTML and a Chromium
+the suite short - and takes that lesson's executed copy from tests/executed.py, the run the notebook
+test made (or makes) anyway; `make site` executes them all. A local HTTP server serves the HTML and a Chromium
 that may load only local addresses opens the front page and the lesson.
 """
+import copy
 import functools
 import http.server
 import re
 import threading
 
 import pytest
+from executed import executed_notebook
 from offline_browser import offline_page, rendered
 
 from maneuverlib.course.site import LIVE_NOTE, build_site, course_notebooks
@@ -21,7 +24,9 @@ LESSON = "06_circle_test"
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory):
-    return build_site(tmp_path_factory.mktemp("site"), run_only={LESSON})
+    lesson = next(p for p in course_notebooks() if p.stem == LESSON)
+    return build_site(tmp_path_factory.mktemp("site"), executed={LESSON: copy.deepcopy(executed_notebook(lesson))},
+                      run_only={LESSON})
 
 
 @pytest.fixture(scope="module")
