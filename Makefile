@@ -13,7 +13,7 @@ TEST_STAMP    := $(VENV)/.test-stamp
 # (nbval runs a notebook's cells in one kernel), and the slowest tests listed at the end.
 PYTEST_ARGS ?= -n 2 --dist loadfile --durations=15
 
-.PHONY: lab test venv runtime lock bench student report site demo clean
+.PHONY: lab test check venv runtime lock bench student report site demo clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -40,8 +40,16 @@ lab: runtime
 test: venv
 	$(PY) -m pytest $(PYTEST_ARGS)
 
+# The quick tier (CONTRIBUTING, "Running tests"): the library's unit tests, lint, types and the short
+# lesson 01 - everything not marked slow or browser - in one process, in about 30 s.
+check: venv
+	$(PY) -m pytest -m "not slow and not browser" -q --durations=5
+
+# Trials (with the ratio to the naive reference), explorers, spirals; BENCH_ARGS=--grading --site --profile add
+# nbgrader's autograde per student, the whole `make site` and a profile of the circle.
+BENCH_ARGS ?=
 bench: venv
-	$(PY) benchmarks/bench.py
+	$(PY) benchmarks/bench.py $(BENCH_ARGS)
 
 # The class dashboard: the four explorers served by Voila (optional extra `demo`) on 127.0.0.1.
 demo: venv

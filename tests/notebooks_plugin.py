@@ -1,0 +1,100 @@
+"""The course notebooks as tests, their executed copies shared by the run, and the warning guard.
+
+Loaded for every path of the checkout by the root conftest.py (``pytest_plugins``; pyproject puts
+tests/ on the path): a conftest in tests/ would not reach notebooks/.
+
+Every notebook is a test item (``pytest notebooks/06_circle_test.ipynb``): it runs top to bottom in
+a fresh kernel through tests/executed.py - the same executed copy that the site, report and other
+tests read, so a notebook runs once per test run whichever test asks first - and fails on an error
+or on any Python warning in a cell's output. nbval is still there for a run cell by cell
+(``pytest --nbval-lax --nbval-current-env notebooks/X.ipynb``); this file then adds its warning
+check. Quick tier: ``make check`` = ``-m "not slow and not browser"``; a notebook is ``slow`` except
+the one short lesson in QUICK_NOTEBOOKS.
+"""
+import os
+import re
+import shutil
+import uuid
+
+import pytest
+
+WARNING_PATTERN = re.compile(r"\b\w*Warning\b")
+QUICK_NOTEBOOKS = {"01_free_fall.ipynb"}  # the short lesson of `make check`
+RUN_VARIABLE = "MANEUVERLIB_TEST_RUN"     # the same name as in tests/executed.py (which imports no pytest)
+
+
+def warnings_in_outputs(outputs):
+    """Return the text of every output of a notebook cell that carries a Python warning."""
+    found = []
+    for output in outputs or []:
+        if output.get("output_type") == "stream" and output.get("name") == "stderr":
+            text = output.get("text", "")
+            if WARNING_PATTERN.search(text):
+                found.append(text)
+    return found
+
+
+def _nbval_active(config):
+    return bool(getattr(config.option, "nbval", False) or getattr(config.option, "nbval_lax", False))
+
+
+def pytest_configure(config):
+    """In the main process, name this run: the xdist workers inherit the name and share one folder
+    of executed notebooks (tests/executed.py)."""
+    if not hasattr(config, "workerinput"):
+        os.environ[RUN_VARIABLE] = uuid.uuid4().hex[:12]
+
+
+def pytest_sessionfinish(session):
+    """In the main process, remove this run's executed notebooks."""
+    if not hasattr(session.config, "workerinput") and os.environ.get(RUN_VARIABLE):
+        import tempfile
+        shutil.rmtree(os.path.join(tempfile.gettempdir(), f"maneuverlib-executed-{os.environ[RUN_VARIABLE]}"),
+                      ignore_errors=True)
+
+
+class NotebookRun(pytest.Item):
+    """A course notebook run top to bottom; fails on an error or a warning in any cell's output."""
+
+    def runtest(self):
+        from executed import executed_notebook
+        from nbclient.exceptions import CellExecutionError
+        try:
+            nb = executed_notebook(self.path)
+        except CellExecutionError as error:
+            pytest.fail(f"{self.path.name}: a cell failed\n{error}", pytrace=False)
+        for k, cell in enumerate(nb.cells):
+            bad = warnings_in_outputs(cell.get("outputs")) if cell.cell_type == "code" else []
+            if bad:
+                pytest.fail(f"{self.path.name}: cell {k} printed a warning:\n{bad[0][:2000]}", pytrace=False)
+
+    def reportinfo(self):
+        return self.path, 0, f"{self.path.name} (run top to bottom)"
+
+
+class NotebookFile(pytest.File):
+    def collect(self):
+        item = NotebookRun.from_parent(self, name="run")
+        item.add_marker(pytest.mark.notebook)
+        if self.path.name not in QUICK_NOTEBOOKS:
+            item.add_marker(pytest.mark.slow)
+        yield item
+
+
+def pytest_collect_file(file_path, parent):
+    """Collect each notebook as one NotebookRun (unless nbval was asked for: then nbval collects it)."""
+    if file_path.suffix != ".ipynb" or ".ipynb_checkpoints" in file_path.parts or _nbval_active(parent.config):
+        return None
+    return NotebookFile.from_parent(parent, path=file_path)
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_call(item):
+    """After an nbval cell has run, fail it if its output holds a warning (lax mode ignores them)."""
+    result = yield
+    outputs = getattr(item, "test_outputs", None)
+    if outputs:
+        bad = warnings_in_outputs(outputs)
+        if bad:
+            pytest.fail(f"notebook cell printed a warning:\n{bad[0][:2000]}", pytrace=False)
+    return result
