@@ -1,2 +1,2 @@
-"""pytest for the whole checkout: the course notebooks are tests too (tests/notebooks_plugin.py)."""
-pytest_plugins = ["notebooks_plugin"]  # tests/ is on pytest's pythonpath (pyproject.toml)
+"""pytest for the whole checkout: the course notebooks are tests too (tests/suite_plugin.py)."""
+pytest_plugins = ["suite_plugin"]  # tests/ is on pytest's pythonpath (pyproject.toml)

@@ -140,7 +140,7 @@ def circle_profile(repeats=20, top=12):
     profile.disable()
     stats = pstats.Stats(profile)
     total = stats.total_tt
-    step = next(v[3] for k, v in stats.stats.items() if k[2] == "step" and k[0].endswith("base.py"))
+    step = next(v[3] for k, v in stats.stats.items() if k[2] == "step" and "scipy" in k[0])
     rhs = next(v[3] for k, v in stats.stats.items() if k[2] == "rhs" and k[0].endswith("abs_model.py"))
     out = io.StringIO()
     pstats.Stats(profile, stream=out).sort_stats("tottime").print_stats(top)

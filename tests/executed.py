@@ -3,7 +3,7 @@
 `executed_notebook(path)` runs the notebook top to bottom in a fresh kernel the first time any test
 of this run asks for it, and returns that same executed copy afterwards - in this process and in
 the other pytest-xdist workers of the run. The copy is a file in a folder of this run (named after
-the run's id that tests/notebooks_plugin.py sets), keyed by the notebook's name and a
+the run's id that tests/suite_plugin.py sets), keyed by the notebook's name and a
 hash of its bytes and of the library's source and data, and written under a file lock: a second
 worker asking for a notebook that is being executed waits for it instead of running it again.
 
@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SOURCES = ("maneuverlib", "data")  # what a notebook's outputs depend on besides itself
 
 
-RUN_VARIABLE = "MANEUVERLIB_TEST_RUN"  # set by tests/notebooks_plugin.py in the main pytest process; workers inherit it
+RUN_VARIABLE = "MANEUVERLIB_TEST_RUN"  # set by tests/suite_plugin.py in the main pytest process; workers inherit it
 
 
 def run_folder():

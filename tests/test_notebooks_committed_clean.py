@@ -1,4 +1,4 @@
-"""Notebooks are committed without outputs, and the warning guard (tests/notebooks_plugin.py) really fails a cell.
+"""Notebooks are committed without outputs, and the warning guard (tests/suite_plugin.py) really fails a cell.
 
 The check reads what git holds (the index: what the next commit will contain), not the working files,
 so outputs that a Lab autosaved into a working copy do not count until they are staged.
@@ -106,9 +106,9 @@ def test_warning_in_a_notebook_output_fails_the_run(tmp_path, runner):
     nb = nbformat.v4.new_notebook(cells=[
         nbformat.v4.new_code_cell("import warnings\nwarnings.warn('deprecated thing', UserWarning)")])
     (tmp_path / "warns.ipynb").write_text(nbformat.writes(nb))
-    # the guard as the suite loads it: tests/notebooks_plugin.py, for every path
+    # the guard as the suite loads it: tests/suite_plugin.py, for every path
     (tmp_path / "conftest.py").write_text(f"import sys\nsys.path.insert(0, {str(ROOT / 'tests')!r})\n"
-                                          "pytest_plugins = ['notebooks_plugin']\n")
+                                          "pytest_plugins = ['suite_plugin']\n")
     run = subprocess.run(
         [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *runner,
          "-c", "/dev/null", "--rootdir", str(tmp_path), str(tmp_path / "warns.ipynb")],

@@ -99,6 +99,7 @@ def test_student_edition_holds_no_solution_line(edition, path):
             assert a.source == b.source
 
 
+@pytest.mark.slow  # a kernel per notebook
 @pytest.mark.parametrize("path", MARKED, ids=lambda p: p.name)
 def test_student_notebook_stops_at_its_first_exercise(edition, path):
     nb = nbformat.read(edition[path.name], as_version=4)
@@ -113,6 +114,7 @@ def test_student_notebook_stops_at_its_first_exercise(edition, path):
     assert max(ran) in (first, after), f"stopped at cell {max(ran)}, first exercise is cell {first}"
 
 
+@pytest.mark.slow  # a kernel per notebook
 @pytest.mark.parametrize("name", ["01_free_fall.ipynb", "02_ball_path.ipynb", "04_nonlinear_abs_model.ipynb",
                                   "m2_own_problem.ipynb"])
 def test_cell_by_cell_past_a_blank_every_dependent_cell_gives_the_placeholders_message(edition, name):
@@ -127,6 +129,7 @@ def test_cell_by_cell_past_a_blank_every_dependent_cell_gives_the_placeholders_m
         assert figure in failed and "name 'mine' is not defined" in failed[figure].evalue
 
 
+@pytest.mark.slow  # a kernel per notebook
 def test_a_failed_check_ends_the_cell_with_its_verdict():
     solution = nbformat.read(ROOT / "notebooks" / "01_free_fall.ipynb", as_version=4)
     check_cell = next(c for c in solution.cells if "selfcheck.free_fall_rhs(" in c.source)

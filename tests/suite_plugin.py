@@ -1,4 +1,5 @@
-"""The course notebooks as tests, their executed copies shared by the run, and the warning guard.
+"""The suite's own plugin: the course notebooks as tests, their executed copies shared by the run,
+the warning guard, and the ``slow`` marks that keep ``make check`` quick.
 
 Loaded for every path of the checkout by the root conftest.py (``pytest_plugins``; pyproject puts
 tests/ on the path): a conftest in tests/ would not reach notebooks/.
@@ -7,9 +8,10 @@ Every notebook is a test item (``pytest notebooks/06_circle_test.ipynb``): it ru
 a fresh kernel through tests/executed.py - the same executed copy that the site, report and other
 tests read, so a notebook runs once per test run whichever test asks first - and fails on an error
 or on any Python warning in a cell's output. nbval is still there for a run cell by cell
-(``pytest --nbval-lax --nbval-current-env notebooks/X.ipynb``); this file then adds its warning
+(``pytest --nbval-lax --nbval-current-env notebooks/06_circle_test.ipynb``); this file then adds its warning
 check. Quick tier: ``make check`` = ``-m "not slow and not browser"``; a notebook is ``slow`` except
-the one short lesson in QUICK_NOTEBOOKS.
+the one short lesson in QUICK_NOTEBOOKS. A test is marked slow in its file (``@pytest.mark.slow``) or,
+for the files below that other work keeps changing, here in SLOW (measured with --durations).
 """
 import os
 import re
@@ -20,6 +22,20 @@ import pytest
 
 WARNING_PATTERN = re.compile(r"\b\w*Warning\b")
 QUICK_NOTEBOOKS = {"01_free_fall.ipynb"}  # the short lesson of `make check`
+# file -> test names (prefixes of the item name) that are slow; an empty tuple: the whole file.
+SLOW = {
+    "test_fuzz.py": (),                          # hypothesis: hundreds of trials
+    "test_explorers.py": ("test_every_value_of_every_slider_runs", "test_offline_voila_template",
+                          "test_reset_and_keep_this_run"),  # widgets drawn to PNG, every slider value
+    "test_course_stability_explorer.py": (),     # the explorer's curve and figure per test
+    "test_records_realistic.py": ("test_nomoto_fit_recovers", "test_independent_circle_record",
+                                  "test_circle_evaluation_draws"),
+    "test_records_cli.py": ("test_evaluate_zigzag_model_record_with_given_angle_and_plot",),
+    "test_cli.py": ("test_python_dash_m_maneuverlib_runs_a_subcommand",),  # a fresh interpreter
+    "test_course_stability.py": ("test_reverse_spiral", "test_a_course_stable_ship_has_no_loop",
+                                 "test_direct_spiral_does_not_move_with_tighter_integration",
+                                 "test_cli_reverse_spiral", "test_cli_spiral_json"),
+}
 RUN_VARIABLE = "MANEUVERLIB_TEST_RUN"     # the same name as in tests/executed.py (which imports no pytest)
 
 
@@ -43,6 +59,14 @@ def pytest_configure(config):
     of executed notebooks (tests/executed.py)."""
     if not hasattr(config, "workerinput"):
         os.environ[RUN_VARIABLE] = uuid.uuid4().hex[:12]
+
+
+def pytest_collection_modifyitems(items):
+    """Mark the tests that SLOW lists as slow."""
+    for item in items:
+        names = SLOW.get(item.path.name)
+        if names is not None and (not names or item.name.startswith(names)):
+            item.add_marker(pytest.mark.slow)
 
 
 def pytest_sessionfinish(session):
