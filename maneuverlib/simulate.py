@@ -11,7 +11,6 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 from scipy.integrate import RK45, DenseOutput, OdeSolution, quad
-from scipy.integrate._ivp.rk import RkDenseOutput
 from scipy.optimize import brentq
 
 from .abs_model import STATE_NAMES, ModelValidityError
@@ -135,34 +134,43 @@ def _root(fn, dense, t_old, t):
 
 
 class _StepOutput(DenseOutput):
-    """The dense output of one RK45 step, built the first time it is evaluated: most steps of a
-    trial never are (its metrics come from events and the last state), and building each one cost
-    about a twentieth of a trial. Evaluated, it is scipy's own interpolant of the step."""
+    """The dense output of one RK45 step - scipy's quartic interpolant of the step, evaluated as
+    scipy's RkDenseOutput does - built the first time it is evaluated: most steps of a trial never
+    are (its metrics come from events and the last state), and building each one cost about a
+    twentieth of a trial."""
 
     def __init__(self, t_old, t, y_old, stages):
         super().__init__(t_old, t)
-        self._args, self._stages, self._dense = (t_old, t, y_old), stages, None
+        self.h, self.y_old, self._stages, self._q = t - t_old, y_old, stages, None
 
-    def _built(self):
-        if self._dense is None:
-            self._dense = RkDenseOutput(*self._args, self._stages.T.dot(RK45.P))
-        return self._dense
+    def _coefficients(self):
+        if self._q is None:
+            self._q = self._stages.T.dot(RK45.P)
+        return self._q
 
     def __call__(self, t):
         """Return the state at t; a float t (the event search's) takes a shorter path to the same numbers."""
         if type(t) is not float:
             return super().__call__(t)
-        dense = self._built()
-        x = (t - self.t_old) / dense.h
+        q = self._coefficients()
+        x = (t - self.t_old) / self.h
         powers = [x]
-        for _ in range(dense.order):
-            powers.append(powers[-1] * x)  # x, x^2, ... as scipy's cumulative product
-        y = dense.h * np.dot(dense.Q, np.array(powers))
-        y += dense.y_old
+        for _ in range(q.shape[1] - 1):
+            powers.append(powers[-1] * x)  # x, x^2, ... as the cumulative product below
+        y = self.h * np.dot(q, np.array(powers))
+        y += self.y_old
         return y
 
     def _call_impl(self, t):
-        return self._built()._call_impl(t)
+        q = self._coefficients()
+        x = (t - self.t_old) / self.h
+        if t.ndim == 0:
+            p = np.cumprod(np.tile(x, q.shape[1]))
+        else:
+            p = np.cumprod(np.tile(x, (q.shape[1], 1)), axis=0)
+        y = self.h * np.dot(q, p)
+        y += self.y_old[:, None] if y.ndim == 2 else self.y_old
+        return y
 
 
 def _integrate(model, t0, state0, t_end, args, watch, terminal, rtol, atol, max_step):
