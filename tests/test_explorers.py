@@ -307,6 +307,7 @@ def _collisions(explorer):
     return found
 
 
+@pytest.mark.slow   # a full draw per setting: about 2 s per explorer
 @pytest.mark.parametrize("cls", DASHBOARD)
 def test_no_tick_labels_collide_and_no_text_is_cut_in_presentation_mode(cls):
     explorer = cls(present=True)
