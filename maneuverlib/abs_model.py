@@ -11,6 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import validate
+from .units import MAX_RUDDER_DEG, MAX_SPEED_KN, MIN_SPEED_KN, knots_to_m_s
+
 STATE_NAMES = ("u", "v", "r", "x0", "y0", "psi", "delta")
 
 
@@ -145,6 +148,20 @@ def prepare(ship):
 
 
 def accelerations(ship, u, v, r, delta, u_c):
-    """Return (u_dot, v_dot, r_dot) in m/s^2 and rad/s^2 at one state (for checks and tables)."""
+    """Return (u_dot, v_dot, r_dot) in m/s^2 and rad/s^2 at one state (for checks and tables).
+
+    Each input is checked against the model's range (InputError naming it): 0 < u and |v| up to twice
+    the fastest command speed (m/s), |r| up to 1 rad/s, |delta| up to the rudder limit (rad), and
+    u_c a command speed of the course's range (m/s).
+    """
+    fastest = knots_to_m_s(MAX_SPEED_KN)
+    u_c = validate.in_range("u_c", u_c, knots_to_m_s(MIN_SPEED_KN), fastest, "m/s")
+    u = validate.in_range("u", u, 0.0, 2 * fastest, "m/s")
+    if u == 0:
+        raise validate.InputError("u must be > 0 (the model is defined for motion ahead only), got 0.0")
+    v = validate.in_range("v", v, -2 * fastest, 2 * fastest, "m/s")
+    r = validate.in_range("r", r, -1.0, 1.0, "rad/s")
+    limit = math.radians(MAX_RUDDER_DEG)
+    delta = validate.in_range("delta", delta, -limit, limit, "rad")
     state = np.array([u, v, r, 0.0, 0.0, 0.0, delta])
     return tuple(prepare(ship).rhs(0.0, state, u_c, 0.0)[:3])

@@ -3,6 +3,7 @@ import argparse
 import json
 import math
 import sys
+from pathlib import Path
 
 import pandas as pd
 
@@ -37,6 +38,18 @@ def _number(low, high, unit=""):
         except validate.InputError as error:
             raise argparse.ArgumentTypeError(str(error).removeprefix("value ")) from None
     parse.__name__ = "number"
+    return parse
+
+
+def _size(high, unit, side_note):
+    """Return an argparse type: text -> float with 0 < value <= high (a size; the side is another option)."""
+    def parse(text):
+        value = _finite_float(text)
+        if not 0 < value <= high:
+            raise argparse.ArgumentTypeError(f"must be more than 0 and at most {high:g} {unit} ({side_note}), "
+                                             f"got {value!r}")
+        return value
+    parse.__name__ = "size"
     return parse
 
 
@@ -103,8 +116,9 @@ def cmd_circle(args):
 def cmd_zigzag(args):
     from .maneuvers import zigzag_test
     result = zigzag_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
-                         heading_deg=args.heading_deg, rate_deg_s=_rate(args))
-    _print(result.metrics, args.json, f"Zig-zag {args.rudder_deg:g}/{args.heading_deg:g} (Exercise 7)")
+                         heading_deg=args.heading_deg, rate_deg_s=_rate(args), first_rudder=args.first_rudder)
+    _print({**result.metrics, "first_rudder": args.first_rudder}, args.json,
+           f"Zig-zag {args.rudder_deg:g}/{args.heading_deg:g}, first rudder to {args.first_rudder} (Exercise 7)")
 
 
 def _float_list(text):
@@ -184,7 +198,7 @@ def cmd_report(args):
 
 
 def cmd_evaluate(args):
-    from . import plots, records
+    from . import records
     from .criteria import judge
     evaluation = records.evaluate(args.record, args.trial, angle_deg=args.angle_deg, execute_s=args.execute_s,
                                   length_m=args.length_m)
@@ -201,22 +215,51 @@ def cmd_evaluate(args):
             found = judge(L, speed, circle=m if args.trial == "circle" else None, zigzag_10=m if ten else None)
             values["imo"] = [{"criterion": c.name, "value": c.value, "limit": c.limit, "unit": c.unit,
                               "result": "pass" if c.passed else "FAIL"} for c in found]
-    if args.plot:
-        import matplotlib.pyplot as plt
-        figure = (plots.record_circle(evaluation).figure if args.trial == "circle"
-                  else plots.record_zigzag(evaluation, fit=records.fit_nomoto(evaluation.record,
-                                                                                 execute_s=m["execute_s"])))
-        figure.savefig(args.plot, dpi=120, bbox_inches="tight")
-        plt.close(figure)
+    # The metrics are printed before the figure is drawn: a plot path that cannot be written loses nothing.
     if args.json:
         clean = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in values.items()}
         print(json.dumps(clean, indent=2))
-        return
-    imo = values.pop("imo", [])
-    _print({k: v for k, v in values.items() if not isinstance(v, str) or k == "turn_side"}, False,
-           f"{args.trial} record {args.record} (execute: {evaluation.execute.how})")
-    for c in imo:
-        print(f"  IMO {c['criterion']}: {c['value']:.3g} {c['unit']} (limit {c['limit']:.3g}) {c['result']}")
+    else:
+        imo = values.pop("imo", [])
+        _print({k: v for k, v in values.items() if not isinstance(v, str) or k == "turn_side"}, False,
+               f"{args.trial} record {args.record} (execute: {evaluation.execute.how})")
+        for note in evaluation.notes:
+            print(f"  note: {note}")
+        for c in imo:
+            print(f"  IMO {c['criterion']}: {c['value']:.3g} {c['unit']} (limit {c['limit']:.3g}) {c['result']}")
+    if args.plot:
+        sys.stdout.flush()
+        _save_record_plot(evaluation, args.plot)
+
+
+def _plot_path(text):
+    """Return the path a figure may be written to, or raise InputError naming --plot and the reason."""
+    path = Path(text)
+    if path.is_dir():
+        raise validate.InputError(f"--plot {text}: is a folder; give a file name such as {path / 'record.png'}")
+    folder = path.parent
+    if not folder.is_dir():
+        raise validate.InputError(f"--plot {text}: the folder {folder} does not exist (the metrics above are "
+                                  "complete; only the figure was not written)")
+    if path.suffix.lower().lstrip(".") not in ("png", "pdf", "svg", "jpg", "jpeg"):
+        raise validate.InputError(f"--plot {text}: the file name must end in .png, .pdf, .svg or .jpg")
+    return path
+
+
+def _save_record_plot(evaluation, text):
+    """Write the diagnostic figure of a record evaluation to the file text, or raise InputError."""
+    from . import plots, records
+    path = _plot_path(text)
+    import matplotlib.pyplot as plt
+    figure = (plots.record_circle(evaluation).figure if evaluation.kind == "circle"
+              else plots.record_zigzag(evaluation, fit=records.fit_nomoto(
+                  evaluation.record, execute_s=evaluation.metrics["execute_s"])))
+    try:
+        figure.savefig(path, dpi=120, bbox_inches="tight")
+    except OSError as error:
+        raise validate.InputError(f"--plot {text}: cannot be written ({error.strerror or error})") from None
+    finally:
+        plt.close(figure)
 
 
 def build_parser():
@@ -270,7 +313,13 @@ def build_parser():
     p.add_argument("--duration-s", type=duration, default=None,
                    help="duration in s (default: until the turn is steady, docs/model.md §9)")
     p = add("zigzag", cmd_zigzag, "Exercise 7: zig-zag test")
-    ship_options(p, 10.0)
+    speed_option(p)
+    p.add_argument("--rudder-deg", type=_size(MAX_RUDDER_DEG, "deg", "the side is --first-rudder"), default=10.0,
+                   help=f"size of the rudder angle in deg, more than 0 up to {MAX_RUDDER_DEG:g} (the side is "
+                        "--first-rudder; a rudder smaller than the unstable ship's loop is refused with the reason)")
+    p.add_argument("--first-rudder", choices=("port", "starboard"), default="port",
+                   help="side of the first rudder and so of the first turn (default port)")
+    ship_file_option(p)
     p.add_argument("--heading-deg", type=_number(*validate.HEADING_RANGE_DEG, "deg"), default=10.0,
                    help="check heading in deg")
     rate_options(p)
@@ -296,9 +345,9 @@ def build_parser():
     p = add("evaluate", cmd_evaluate, "Assignment M1: evaluate a measured (or synthetic) trial record")
     p.add_argument("record", metavar="RECORD.csv", help="the trial record (see docs/model.md §12)")
     p.add_argument("--trial", choices=("circle", "zigzag"), required=True, help="the maneuver in the record")
-    p.add_argument("--angle-deg", type=_number(-MAX_RUDDER_DEG, MAX_RUDDER_DEG, "deg"), default=None,
-                   help="commanded rudder angle in deg (zig-zag: rudder = check heading, e.g. 10 for 10/10); "
-                        "default: read from the record")
+    p.add_argument("--angle-deg", type=_size(MAX_RUDDER_DEG, "deg", "the side is read from the record"), default=None,
+                   help=f"size of the commanded rudder angle in deg, more than 0 up to {MAX_RUDDER_DEG:g} (zig-zag: "
+                        "rudder = check heading, e.g. 10 for 10/10); default: read from the record")
     p.add_argument("--length-m", type=_number(0.1, 1000.0, "m"), default=None,
                    help="ship (or model) length in m: lengths also in L, and the IMO verdict if speed_kn is recorded")
     p.add_argument("--execute-s", type=_number(0.0, 1e7, "s"), default=None,

@@ -1,5 +1,8 @@
 """Reading the course's TOML data files, where every number carries a unit and a source."""
+import errno
 import math
+import os
+import stat
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -40,14 +43,45 @@ def data_path(*parts):
     return data_dir().joinpath(*parts)
 
 
-def read_toml(path, what="data file"):
-    """Return the parsed TOML file at path, or raise InputError in one line naming the file."""
-    if not isinstance(path, (str, Path)) or not str(path).strip():
-        raise validate.InputError(f"{what} must be the path of a TOML file, got {path!r}")
+# The largest data file read (bytes): the ship and ball files are a few kB, a trial record at 10 Hz
+# for ten hours about 30 MB. Anything larger (e.g. /dev/zero) is refused before it is read.
+MAX_TOML_BYTES = 1_000_000
+MAX_RECORD_BYTES = 200_000_000
+
+
+def _kind_of(mode):
+    """Return what a file that is not a regular file is, from its stat mode."""
+    for test, name in ((stat.S_ISDIR, "is a folder, not a file"),
+                       (stat.S_ISFIFO, "is a FIFO (named pipe), not a regular file"),
+                       (stat.S_ISCHR, "is a character device, not a regular file"),
+                       (stat.S_ISBLK, "is a block device, not a regular file"),
+                       (stat.S_ISSOCK, "is a socket, not a regular file")):
+        if test(mode):
+            return name
+    return "is not a regular file"
+
+
+def read_text(path, what, expected, max_bytes):
+    """Return the UTF-8 text of a regular file (a leading BOM dropped), or raise InputError in one
+    line naming what and the path: missing, a folder, a FIFO or device (never opened, so never
+    waited on), a symlink loop, larger than max_bytes, unreadable, or not UTF-8 (expected says what
+    the file should be, e.g. "a TOML file")."""
+    if not isinstance(path, (str, os.PathLike)) or not str(path).strip():
+        raise validate.InputError(f"{what} must be the path of {expected}, got {path!r}")
     path = Path(path)
     try:
-        text = path.read_bytes().decode("utf-8")
-        return tomllib.loads(text)
+        info = os.stat(path)  # follows symlinks; a FIFO is recognised here, before any open() blocks on it
+        if not stat.S_ISREG(info.st_mode):
+            problem = _kind_of(info.st_mode)
+        elif info.st_size > max_bytes:
+            problem = f"is {info.st_size:,} bytes, more than the {max_bytes:,} that {expected} may have"
+        else:
+            with open(path, "rb") as handle:
+                data = handle.read(max_bytes + 1)
+            if len(data) > max_bytes:
+                problem = f"holds more than the {max_bytes:,} bytes that {expected} may have"
+            else:
+                return data.decode("utf-8-sig")
     except FileNotFoundError:
         problem = "not found"
     except IsADirectoryError:
@@ -55,14 +89,25 @@ def read_toml(path, what="data file"):
     except PermissionError:
         problem = "cannot be read (permission denied)"
     except UnicodeDecodeError as error:
-        problem = f"is not UTF-8 text (byte {error.start} is 0x{error.object[error.start]:02x}); is it a TOML file?"
-    except tomllib.TOMLDecodeError as error:
-        problem = f"is not valid TOML ({str(error).splitlines()[0]})"
+        problem = (f"is not UTF-8 text (byte {error.start} is 0x{error.object[error.start]:02x}); "
+                   f"expected {expected}")
     except OSError as error:
-        problem = f"cannot be read ({error.strerror or error})"
+        if error.errno == errno.ELOOP:
+            problem = "is a symlink loop (too many levels of symbolic links)"
+        else:
+            problem = f"cannot be read ({error.strerror or error})"
     except ValueError as error:  # e.g. a path with a NUL character
         problem = f"is not a usable path ({error})"
     raise validate.InputError(f"{what} {path}: {problem}")
+
+
+def read_toml(path, what="data file"):
+    """Return the parsed TOML file at path, or raise InputError in one line naming the file."""
+    text = read_text(path, what, "a TOML file", MAX_TOML_BYTES)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise validate.InputError(f"{what} {path}: is not valid TOML ({str(error).splitlines()[0]})") from None
 
 
 def entry_value(table, key, path, unit=None):

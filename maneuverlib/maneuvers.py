@@ -13,7 +13,7 @@ import pandas as pd
 from scipy.optimize import fsolve
 
 from . import validate
-from .abs_model import accelerations, prepare
+from .abs_model import prepare
 from .geometry import overshoot_angles, turning_geometry
 from .rudder import SteeringGear
 from .ship import ship_or_default
@@ -116,6 +116,11 @@ def _turn_failure(ship, speed_kn, rudder_deg, wanted, turned_deg, target_deg, el
                     f"|rudder_deg| ({what})")
         return (f"with {rudder_deg:+g} deg rudder the ship turns to {_side(-wanted)}: the neutral rudder "
                 f"is {neutral:+.2f} deg, so a {side} turn needs rudder_deg {bound} ({what})")
+    if turned_deg < 0:  # it turned the other way, and no rudder within the limits holds it straight
+        return (f"with {rudder_deg:+g} deg rudder the ship turned {-turned_deg:.1f} deg to {_side(-wanted)}, not "
+                f"to {side}, in {elapsed_s:.0f} s ({elapsed_s / l_over_v:.0f} L/V): no rudder angle holds this "
+                f"ship on a straight course (no neutral rudder; are its rudder derivatives Yd, Nd zero?), "
+                f"so no rudder turns it to {side} ({what})")
     return (f"the heading changed only {turned_deg:.1f} deg of {target_deg:g} deg to {side} in "
             f"{elapsed_s:.0f} s ({elapsed_s / l_over_v:.0f} L/V) with {rudder_deg:+g} deg rudder ({what}); "
             f"a larger |rudder_deg| turns faster")
@@ -405,9 +410,13 @@ def neutral_rudder(ship=None, speed_kn=15.0):
     ship = ship_or_default(ship)
     u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
 
+    model = prepare(ship)
+
     def residual(x):
         u, v, delta = x
-        du, dv, dr = accelerations(ship, u, v, 0.0, delta, u_c)
+        if not u > 0:
+            return [1e3, 1e3, 1e3]  # outside the model: push the solver back
+        du, dv, dr = model.rhs(0.0, np.array([u, v, 0.0, 0.0, 0.0, 0.0, delta]), u_c, 0.0)[:3]
         return [du / u_c * 100, dv / u_c * 100, dr * ship.L_m / u_c * 100]
 
     solution, info, ok, message = fsolve(residual, [u_c, 0.0, 0.0], full_output=True, xtol=1e-13)

@@ -1,10 +1,16 @@
 """The hand-picked bad inputs of issue 16: each ends as a one-line error naming the parameter or
 file, its value and the allowed range, or as a correct result."""
+import json
 import math
+import os
+import re
+from pathlib import Path
 
 import pytest
 
 from maneuverlib import circle_test, cli, crash_stop_test, initial_turning_test, straight_run, zigzag_test
+from maneuverlib.abs_model import accelerations
+from maneuverlib.criteria import imo_criteria
 from maneuverlib.ship import default_ship_path, load_ship, modified
 from maneuverlib.validate import InputError
 
@@ -17,7 +23,7 @@ def _variant(tmp_path, old, new):
     return path
 
 
-def _one_line_error(call, pattern):
+def _one_line_error(call, pattern=None):
     with pytest.raises(InputError, match=pattern) as caught:
         call()
     assert "\n" not in str(caught.value)
@@ -218,3 +224,104 @@ def test_cli_zigzag_at_half_a_knot_completes(capsys):
     assert cli.main(["zigzag", "--speed-kn", "0.5", "--json"]) == 0
     assert "overshoots_deg" in capsys.readouterr().out
     assert math.isfinite(zigzag_test(speed_kn=0.5).metrics["period_s"])
+
+
+# --- odd paths (issue 24): one line each, never a hang, never a traceback ------------------------
+
+def _fifo(folder):
+    path = folder / "pipe.toml"
+    os.mkfifo(path)
+    return path
+
+
+def _loop(folder):
+    (folder / "a.toml").symlink_to(folder / "b.toml")
+    (folder / "b.toml").symlink_to(folder / "a.toml")
+    return folder / "a.toml"
+
+
+@pytest.mark.parametrize("make, problem", [
+    (lambda d: d, "is a folder, not a file"),
+    (_loop, "is a symlink loop (too many levels of symbolic links)"),
+    (_fifo, "is a FIFO (named pipe), not a regular file"),
+    (lambda d: Path("/dev/zero"), "is a character device, not a regular file"),
+    (lambda d: _write(d / "big.toml", b"# x\n" * 300_000), "is 1,200,000 bytes, more than the 1,000,000 that a "
+                                                           "TOML file may have"),
+    (lambda d: _write(d / "bin.toml", b"\x00\x9f\x92\x96"), "is not UTF-8 text (byte 1 is 0x9f); expected a TOML file"),
+])
+def test_odd_ship_path_is_one_line_naming_the_file(tmp_path, make, problem):
+    path = make(tmp_path)
+    message = _one_line_error(lambda: load_ship(path))
+    assert message == f"ship file {path}: {problem}"
+
+
+def test_ship_file_with_a_byte_order_mark_loads(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + default_ship_path().read_bytes())
+    assert load_ship(path).L_m == load_ship().L_m
+
+
+def test_cli_ship_fifo_does_not_hang(capsys, tmp_path):
+    path = _fifo(tmp_path)
+    assert cli.main(["zigzag", "--ship", str(path)]) == 2
+    assert capsys.readouterr().err.strip() == (f"python -m maneuverlib zigzag: error: ship file {path}: is a FIFO "
+                                               "(named pipe), not a regular file")
+
+
+# --- library calls validate as the command line does -----------------------------------------------
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"u": 1e200}, "u must be between 0 and 30.8667 m/s, got 1e+200"),
+    ({"u": 0.0}, "u must be > 0 (the model is defined for motion ahead only), got 0.0"),
+    ({"v": float("nan")}, "v must be a finite number between -30.8667 and 30.8667 m/s, got nan"),
+    ({"r": 2.0}, "r must be between -1 and 1 rad/s, got 2.0"),
+    ({"delta": 35.0}, "delta must be between -0.610865 and 0.610865 rad, got 35.0"),
+    ({"u_c": 0.0}, "u_c must be between 0.257222 and 15.4333 m/s, got 0.0"),
+])
+def test_accelerations_refuse_states_outside_the_model(kwargs, message):
+    state = {"u": 7.0, "v": 0.1, "r": 0.001, "delta": 0.1, "u_c": 7.7, **kwargs}
+    assert _one_line_error(lambda: accelerations(load_ship(), **state)) == message
+
+
+def test_a_ship_whose_rudder_has_no_effect_gets_a_sensible_message():
+    deaf = modified(load_ship(), scale={"rudder": 0.0})
+    message = _one_line_error(lambda: imo_criteria(deaf))
+    assert message.startswith("with -35 deg rudder the ship turned ")
+    assert ("deg to port, not to starboard, in 13602 s (300 L/V): no rudder angle holds this ship on a straight "
+            "course (no neutral rudder; are its rudder derivatives Yd, Nd zero?), so no rudder turns it to "
+            "starboard (a turning circle)") in message
+    assert "only -" not in message
+
+
+# --- the zig-zag's side on the command line ---------------------------------------------------------
+
+def test_cli_zigzag_first_rudder_to_starboard_mirrors_the_symmetric_ship(capsys, tmp_path):
+    text = default_ship_path().read_text()
+    for key in ("Ys", "Ysn", "Ns", "Nsn"):  # the single-screw terms off: port and starboard mirror
+        text = re.sub(rf"^{key} = {{ value = [^,]+", f"{key} = {{ value = 0.0", text, flags=re.M)
+    ship = tmp_path / "symmetric.toml"
+    ship.write_text(text)
+    out = {}
+    for side in ("port", "starboard"):
+        assert cli.main(["zigzag", "--ship", str(ship), "--first-rudder", side, "--json"]) == 0
+        out[side] = json.loads(capsys.readouterr().out)
+    assert out["starboard"]["first_rudder"] == "starboard"
+    assert out["starboard"]["overshoots_deg"] == pytest.approx(out["port"]["overshoots_deg"], abs=1e-6)
+
+
+def test_cli_zigzag_negative_rudder_points_to_the_option_it_offers(capsys):
+    with pytest.raises(SystemExit) as caught:
+        cli.main(["zigzag", "--rudder-deg", "-10"])
+    assert caught.value.code == 2
+    assert capsys.readouterr().err.strip() == (
+        "python -m maneuverlib zigzag: error: argument --rudder-deg: must be more than 0 and at most 35 deg "
+        "(the side is --first-rudder), got -10.0")
+
+
+def test_cli_zigzag_help_tells_the_true_range(capsys):
+    with pytest.raises(SystemExit):
+        cli.main(["zigzag", "--help"])
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert "-35 to 35" not in help_text
+    assert "size of the rudder angle in deg, more than 0 up to 35 (the side is --first-rudder" in help_text
+    assert "--first-rudder {port,starboard}" in help_text
