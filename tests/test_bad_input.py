@@ -7,20 +7,13 @@ import re
 from pathlib import Path
 
 import pytest
+from helpers import ship_variant as _variant
 
 from maneuverlib import circle_test, cli, crash_stop_test, initial_turning_test, straight_run, zigzag_test
 from maneuverlib.abs_model import accelerations
 from maneuverlib.criteria import imo_criteria
 from maneuverlib.ship import default_ship_path, load_ship, modified
 from maneuverlib.validate import InputError
-
-
-def _variant(tmp_path, old, new):
-    text = default_ship_path().read_text()
-    assert old in text
-    path = tmp_path / "variant.toml"
-    path.write_text(text.replace(old, new, 1))
-    return path
 
 
 def _one_line_error(call, pattern=None):
