@@ -143,6 +143,18 @@ def _json_safe(values):
     return {key: clean(value) for key, value in values.items()}
 
 
+def _not_steady(args, result, what):
+    """Print a one-line warning and return exit code 1 if a stability trial had points that never
+    became steady within its time limit (their numbers are not steady turns); else return 0."""
+    count, total = result.metrics["unsteady_points"], len(result.points)
+    if not count:
+        return 0
+    hold = result.settings["max_hold_s"]
+    print(f"{args.prog_name} {args.command}: warning: {count} of {total} {what} did not become steady within "
+          f"max_hold_s = {hold:.0f} s; their values are not steady turns", file=sys.stderr)
+    return 1
+
+
 def cmd_spiral(args):
     from .stability_trials import DEFAULT_SPIRAL_STEPS_DEG, spiral_test
     steps = args.rudder_steps_deg or DEFAULT_SPIRAL_STEPS_DEG
@@ -152,19 +164,22 @@ def cmd_spiral(args):
         _print(_json_safe(values), True, "")
     else:
         _print({k: v for k, v in values.items() if k != "leg"}, False, "Direct (Dieudonne) spiral")
+    return _not_steady(args, result, "rudder steps")
 
 
 def cmd_reverse_spiral(args):
-    from .stability_trials import DEFAULT_REVERSE_RATES_DEG_S, reverse_spiral_test
-    rates = args.yaw_rates_deg_s or DEFAULT_REVERSE_RATES_DEG_S
-    result = reverse_spiral_test(_ship(args), speed_kn=args.speed_kn, yaw_rates_deg_s=rates, rate_deg_s=_rate(args))
+    from .stability_trials import reverse_spiral_test
+    result = reverse_spiral_test(_ship(args), speed_kn=args.speed_kn, yaw_rates_deg_s=args.yaw_rates_deg_s,
+                                 rate_deg_s=_rate(args))
     _print(_json_safe(result.metrics), args.json, "Reverse (Bech) spiral: mean rudder at each yaw rate")
+    return _not_steady(args, result, "yaw-rate targets")
 
 
 def cmd_pullout(args):
     from .stability_trials import pullout_test
     result = pullout_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg, rate_deg_s=_rate(args))
     _print(_json_safe(result.metrics), args.json, f"Pull-out from +-{abs(args.rudder_deg):g} deg turns")
+    return _not_steady(args, result, "sides")
 
 
 def cmd_criteria(args):
@@ -335,10 +350,15 @@ def build_parser():
     speed_option(p)
     ship_file_option(p)
     p.add_argument("--yaw-rates-deg-s", type=_float_list, default=None, metavar="LIST",
-                   help="yaw rates to hold in deg/s, comma-separated (negative to port; default -0.28 ... 0.28)")
+                   help="yaw rates to hold in deg/s, comma-separated (negative to port; default -0.28 ... 0.28 "
+                        "at 15 kn, scaled with --speed-kn: the same turns in ship lengths)")
     rate_options(p)
     p = add("pullout", cmd_pullout, "Course stability: pull-out test to port and to starboard")
-    ship_options(p, 20.0)
+    speed_option(p)
+    p.add_argument("--rudder-deg", type=_size(MAX_RUDDER_DEG, "deg", "both sides are run"), default=20.0,
+                   help=f"size of the rudder angle of the turns before the return, in deg, more than 0 up to "
+                        f"{MAX_RUDDER_DEG:g} (both sides are run)")
+    ship_file_option(p)
     rate_options(p)
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
     ship_file_option(p)
@@ -373,10 +393,11 @@ def main(argv=None):
     """Run the command line; return the exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.prog_name = parser.prog
     try:
-        args.func(args)
+        code = args.func(args)
     except (ValueError, KeyError, FileNotFoundError) as error:  # ModelValidityError is a ValueError
         message = error.args[0] if error.args else str(error)
         print(f"{parser.prog} {args.command}: error: {message}", file=sys.stderr)
         return 2
-    return 0
+    return code or 0

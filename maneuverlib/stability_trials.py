@@ -21,38 +21,46 @@ from .maneuvers import initial_state, trial_setup
 from .results import TrialResult, mark_at
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
 from .steady_turn import AUTO_LIMIT_DEG_S
-from .units import DEFAULT_RUDDER_RATE_DEG_S
+from .units import DEFAULT_RUDDER_RATE_DEG_S, m_s_to_knots
 
-# The steadiness criterion of every trial here: the yaw rate is steady when it has changed by less
-# than STEADY_TOL_DEG_S over the last STEADY_WINDOW_S. The slowest mode of the VLCC's steady turns
-# is a surge-yaw oscillation decaying in 150-650 s; a shorter window can end a step at one of its
-# turning points (120 s windows left errors of 0.004 deg/s, 300 s windows 0.0003 deg/s).
-STEADY_WINDOW_S = 300.0
-STEADY_TOL_DEG_S = 0.0002
-MAX_HOLD_S = 20000.0  # a step that is not steady after this long is recorded as not steady
-# Two legs of a direct spiral that differ by more than this at one rudder angle (deg/s) are on
+# The steadiness criterion of every trial here, in the ship's own time (docs/model.md §3: in
+# t' = t V / L and r' = r L / V the motion is the same at every speed, so a rule in seconds and
+# deg/s would be 30 times too short and too loose at 0.5 kn): the yaw rate is steady when it stays
+# within STEADY_TOL_PRIME (in r') over the whole of the last STEADY_WINDOW_LV ship lengths, checked
+# on the dense output. At 15 kn (L/V = 45.3 s) that is 0.0002 deg/s over 300 s. The slowest mode of
+# the VLCC's steady turns is a surge-yaw oscillation decaying in 3-14 L/V; the whole window must
+# stay in the band, so a turning point of that oscillation does not pass for steadiness.
+STEADY_WINDOW_LV = 6.6
+STEADY_TOL_PRIME = 1.6e-4
+MAX_HOLD_LV = 450.0  # a step that is not steady after this long is recorded as not steady
+WINDOW_RANGE_LV = (0.2, 50.0)  # explicit window_s values, in L/V
+BAND_SAMPLES = 25  # points of the dense output that the band is checked at, per window
+# Two legs of a direct spiral that differ by more than this in r' at one rudder angle are on
 # different branches: 50 times the steadiness tolerance, far below any branch-to-branch distance.
-HYSTERESIS_DEG_S = 0.01
+HYSTERESIS_PRIME = 50 * STEADY_TOL_PRIME
 
-# The reverse spiral's PI controller and its settling rule. Higher gains (500 s / 100 s and up)
-# start a limit cycle with the rate-limited gear on the unstable branch.
-DEFAULT_GAIN_S = 300.0
-DEFAULT_INTEGRAL_TIME_S = 150.0
-DEFAULT_CONTROLLER_STEP_S = 10.0
-REVERSE_TOL_DEG_S = 0.002  # the yaw rate stays this close to its target over the window
+# The reverse spiral's PI controller and its settling rule, in L/V (300 s, 150 s and 10 s at 15 kn).
+# Higher gains (11 L/V / 2.2 L/V and up) start a limit cycle with the rate-limited gear on the
+# unstable branch.
+DEFAULT_GAIN_LV = 6.6
+DEFAULT_INTEGRAL_TIME_LV = 3.3
+DEFAULT_CONTROLLER_STEP_LV = 0.22
+REVERSE_TOL_PRIME = 1.6e-3  # the yaw rate stays this close to its target over the window (r')
 REVERSE_RUDDER_SETTLE_DEG = 0.01  # and the window's mean rudder moves less than this
+REFERENCE_SPEED_KN = 15.0  # the speed at which DEFAULT_REVERSE_RATES_DEG_S are given
 
 DEFAULT_SPIRAL_STEPS_DEG = (10.0, 8.0, 6.0, 5.0, 4.5, 4.0, 3.5, 3.0, 2.5, 2.0, 1.5, 1.0, 0.5, 0.0, -0.5,
                             -1.0, -1.5, -2.0, -2.5, -3.0, -3.5, -4.0, -4.5, -5.0, -5.5, -6.0, -8.0, -10.0)
 DEFAULT_REVERSE_RATES_DEG_S = tuple(np.round(np.arange(-0.28, 0.2801, 0.04), 2))
 
 
-def is_steady(t_s, r_deg_s, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S):
+def is_steady(t_s, r_deg_s, window_s=300.0, tol_deg_s=0.0002):
     """Return True if a sampled yaw rate is steady: |r(t_end) - r(t_end - window_s)| < tol_deg_s.
 
     The value window_s before the last sample is interpolated linearly between samples; a record
-    shorter than window_s is never steady. This is the criterion every trial here applies at the
-    end of each window.
+    shorter than window_s is never steady. This is the rule of notebook 08's exercise, in seconds
+    and deg/s (the defaults are the trials' criterion at 15 kn); the trials themselves apply the
+    stricter band rule of :func:`steadiness` in the ship's own time.
     """
     t = np.asarray(t_s, dtype=float)
     r = np.asarray(r_deg_s, dtype=float)
@@ -62,29 +70,42 @@ def is_steady(t_s, r_deg_s, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S
     return bool(abs(r[-1] - then) < tol_deg_s)
 
 
-def _check_steadiness(window_s, tol_deg_s, max_hold_s):
-    """Return the validated steadiness criterion (window in s, tolerance in rad/s, time limit in s)."""
-    window = validate.in_range("window_s", window_s, 10.0, 3600.0, "s")
-    tol = validate.in_range("tol_deg_s", tol_deg_s, 1e-6, 0.1, "deg/s")
-    limit = validate.in_range("max_hold_s", max_hold_s, window, 1e6, "s")
-    return window, math.radians(tol), limit
+def steadiness(ship, u_c, window_s=None, tol_deg_s=None, max_hold_s=None, tol_prime=STEADY_TOL_PRIME):
+    """Return (window in s, tolerance in rad/s, time limit in s) of the steadiness rule at u_c (m/s).
+
+    None means the ship-time default: STEADY_WINDOW_LV L/V, tol_prime in r' (STEADY_TOL_PRIME, i.e.
+    0.0002 deg/s at 15 kn) and MAX_HOLD_LV L/V. Given values are checked against ranges in L/V.
+    """
+    l_over_v = ship.L_m / u_c
+    low, high = (x * l_over_v for x in WINDOW_RANGE_LV)
+    at = f"s ({WINDOW_RANGE_LV[0]:g} to {WINDOW_RANGE_LV[1]:g} L/V at {m_s_to_knots(u_c):.4g} kn)"
+    window = STEADY_WINDOW_LV * l_over_v if window_s is None else validate.in_range("window_s", window_s, low,
+                                                                                    high, at)
+    tol = tol_prime / l_over_v if tol_deg_s is None else math.radians(
+        validate.in_range("tol_deg_s", tol_deg_s, 1e-7, 0.1, "deg/s"))
+    top = 4 * MAX_HOLD_LV * l_over_v
+    limit = MAX_HOLD_LV * l_over_v if max_hold_s is None else validate.in_range(
+        "max_hold_s", max_hold_s, window, top, f"s (one window to {4 * MAX_HOLD_LV:g} L/V)")
+    return window, tol, max(limit, window)
 
 
 def _hold_until_steady(model, trajectory, t, state, u_c, command, gear, window, tol, max_hold, rtol, atol):
     """Hold a rudder command until the yaw rate is steady; return (t, state, time held, steady).
 
-    Steady (as in is_steady): the yaw rate changed by less than ``tol`` (rad/s) over the last
-    ``window`` seconds, checked at the end of every window after the rudder has reached its command.
+    Steady: over one whole window after the rudder has reached its command, the yaw rate stayed
+    within a band ``tol`` (rad/s) wide (max - min of the dense output at BAND_SAMPLES instants).
     """
-    start = t
-    r_before = None
+    start, was_at_command = t, False
     while t - start < max_hold:
-        t, state, _ = run_phase(model, trajectory, t, state, Phase(t + window, u_c, command, gear),
-                                rtol=rtol, atol=atol)
+        piece = Trajectory()
+        t, state, _ = run_phase(model, piece, t, state, Phase(t + window, u_c, command, gear), rtol=rtol, atol=atol)
+        trajectory.pieces.extend(piece.pieces)
         at_command = abs(state[6] - command) < 1e-12
-        if r_before is not None and at_command and abs(state[2] - r_before) < tol:
-            return t, state, t - start, True
-        r_before = state[2] if at_command else None
+        if at_command and was_at_command:
+            _, states = piece.states_at(np.linspace(t - window, t, BAND_SAMPLES))
+            if np.ptp(states[:, 2]) < tol:
+                return t, state, t - start, True
+        was_at_command = at_command
     return t, state, t - start, False
 
 
@@ -97,18 +118,20 @@ def _steady_row(leg, rudder_deg, state, held, steady):
 
 
 def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_DEG,
-                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S,
-                max_hold_s=MAX_HOLD_S, sample_s=5.0, rtol=RTOL, atol=ATOL):
+                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, window_s=None, tol_deg_s=None,
+                max_hold_s=None, sample_s=5.0, rtol=RTOL, atol=ATOL):
     """Return a TrialResult of the direct (Dieudonne) spiral.
 
     From the straight course the rudder goes to the first of ``rudder_steps_deg`` (one extreme) and
     is held until the turn is steady; then it steps through the sequence to the other extreme
-    ("down" leg) and back ("up" leg). Each step is held until the yaw rate is steady: it changed by
-    less than ``tol_deg_s`` over the last ``window_s`` seconds (default 0.0002 deg/s in 300 s); a
-    step not steady after ``max_hold_s`` is kept with ``steady = False``. ``points`` holds, per
-    step, the leg, the rudder, the steady yaw rate, speed and drift, and the time the step took.
+    ("down" leg) and back ("up" leg). Each step is held until the yaw rate is steady: it stayed
+    within ``tol_deg_s`` over the whole of the last ``window_s`` seconds. The defaults (None) are in
+    the ship's own time, the same at every speed: 6.6 L/V and 1.6e-4 in r' = r L / V (0.0002 deg/s
+    over 300 s at 15 kn). A step not steady after ``max_hold_s`` (default 450 L/V) is kept with
+    ``steady = False`` and counted in the metric ``unsteady_points``. ``points`` holds, per step,
+    the leg, the rudder, the steady yaw rate, speed and drift, and the time the step took.
 
-    The loop is the range of rudder angles where the two legs disagree (by more than 0.01 deg/s):
+    The loop is the range of rudder angles where the two legs disagree (by more than 0.008 in r'):
     there the ship keeps turning to the side it came from. Metrics: ``jump_rudder_down_deg`` and
     ``jump_rudder_up_deg``, the rudder angles at which the yaw rate jumped to the other side on the
     way down and on the way up (each within one step past its fold; NaN without a loop);
@@ -117,13 +140,13 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
     and the point lists ``rudder_deg``, ``yaw_rate_deg_s`` (both legs, in trial order).
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
-    window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
+    window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s)
     steps = [float(x) for x in np.atleast_1d(rudder_steps_deg).tolist()]
     for x in steps:
         gear.command_rad(x, "rudder_steps_deg")  # each step within the rudder's limits
     diffs = np.diff(steps)
     if len(steps) < 3 or not (np.all(diffs < 0) or np.all(diffs > 0)):
-        raise ValueError(f"rudder_steps_deg must be at least 3 angles in strictly falling or rising order "
+        raise validate.InputError(f"rudder_steps_deg must be at least 3 angles in strictly falling or rising order "
                          f"(from one extreme to the other), got {list(steps)}")
     first, back = ("down", "up") if diffs[0] < 0 else ("up", "down")
     sequence = [(first, x) for x in steps] + [(back, x) for x in steps[-2::-1]]
@@ -136,19 +159,19 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
                                                     window, tol, max_hold, rtol, atol)
         rows.append(_steady_row(leg, rudder, state, held, steady))
     points = pd.DataFrame(rows)
-    metrics, jump_rows = _loop_metrics(points)
+    metrics, jump_rows = _loop_metrics(points, math.degrees(HYSTERESIS_PRIME * u_c / ship.L_m))
     marks = {}
     for leg, row in jump_rows.items():
         marks[f"jump_{leg}"] = mark_at(starts[row], trajectory.state_at(starts[row]))
-    metrics.update(total_time_s=float(t), rudder_deg=points["rudder_deg"].tolist(),
-                   yaw_rate_deg_s=points["r_deg_s"].tolist())
+    metrics.update(total_time_s=float(t), unsteady_points=int((~points["steady"]).sum()),
+                   rudder_deg=points["rudder_deg"].tolist(), yaw_rate_deg_s=points["r_deg_s"].tolist())
     settings = dict(speed_kn=speed_kn, rudder_steps_deg=list(steps), rate_deg_s=rate_deg_s, window_s=window,
-                    tol_deg_s=tol_deg_s, max_hold_s=max_hold)
+                    tol_deg_s=math.degrees(tol), max_hold_s=max_hold)
     return TrialResult("spiral", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m,
                        points=points)
 
 
-def _loop_metrics(points):
+def _loop_metrics(points, hysteresis_deg_s):
     """Return (the loop metrics of a direct spiral's points, {leg: row index of its jump}).
 
     The loop is where the two legs disagree: at those rudder angles the ship kept turning to the
@@ -162,7 +185,7 @@ def _loop_metrics(points):
     index[other][float(points["rudder_deg"].iloc[turn])] = turn
     r = points["r_deg_s"].to_numpy()
     both = sorted(set(index["down"]) & set(index["up"]))
-    loop = [x for x in both if abs(r[index["down"][x]] - r[index["up"][x]]) > HYSTERESIS_DEG_S]
+    loop = [x for x in both if abs(r[index["down"][x]] - r[index["up"][x]]) > hysteresis_deg_s]
     jumps, rows = {"down": float("nan"), "up": float("nan")}, {}
     if loop:
         below = [x for x in both if x < min(loop)]
@@ -181,23 +204,24 @@ def _loop_metrics(points):
 
 
 def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S,
-                 window_s=STEADY_WINDOW_S, tol_deg_s=STEADY_TOL_DEG_S, max_hold_s=MAX_HOLD_S, sample_s=5.0,
-                 rtol=RTOL, atol=ATOL):
+                 window_s=None, tol_deg_s=None, max_hold_s=None, sample_s=5.0, rtol=RTOL, atol=ATOL):
     """Return a TrialResult of the pull-out test, to port (+rudder_deg) and to starboard.
 
     On each side the ship turns steadily with the rudder at +-|rudder_deg| (held until steady, the
-    criterion of spiral_test); then the rudder returns to zero and the yaw rate is followed until it
-    is steady again. A course-stable ship ends with r = 0 on both sides; an unstable one keeps a
-    residual turn on each side. ``series`` (index t_s from the rudder's return, column ``side``)
-    holds both runs; ``points`` one row per side. Metrics: ``residual_yaw_rate_port_deg_s``,
-    ``residual_yaw_rate_starboard_deg_s``, their difference ``residual_difference_deg_s`` (an
-    estimate of the loop height), the steady rates before the return and the times the decay took.
+    criterion and defaults of spiral_test, in the ship's own time); then the rudder returns to zero
+    and the yaw rate is followed until it is steady again; ``unsteady_points`` counts the sides
+    that did not become steady within ``max_hold_s``. A course-stable ship ends with r = 0 on both
+    sides; an unstable one keeps a residual turn on each side. ``series`` (index t_s from the
+    rudder's return, column ``side``) holds both runs; ``points`` one row per side. Metrics:
+    ``residual_yaw_rate_port_deg_s``, ``residual_yaw_rate_starboard_deg_s``, their difference
+    ``residual_difference_deg_s`` (an estimate of the loop height), the steady rates before the
+    return and the times the decay took.
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
-    window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
+    window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s)
     size = abs(validate.finite("rudder_deg", rudder_deg))
     if size == 0:
-        raise ValueError("rudder_deg must not be 0 for a pull-out (the turn before the return), "
+        raise validate.InputError("rudder_deg must not be 0 for a pull-out (the turn before the return), "
                          f"at most {gear.max_rudder_deg:g} deg, got {rudder_deg!r}")
     gear.command_rad(size)
     frames, rows, marks, metrics = [], [], {}, {}
@@ -223,38 +247,58 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
         metrics[f"decay_time_{side}_s"] = float(held)
     metrics["residual_difference_deg_s"] = (metrics["residual_yaw_rate_starboard_deg_s"]
                                             - metrics["residual_yaw_rate_port_deg_s"])
+    metrics["unsteady_points"] = int(sum(not row["steady"] for row in rows))
     settings = dict(speed_kn=speed_kn, rudder_deg=size, rate_deg_s=rate_deg_s, window_s=window,
-                    tol_deg_s=tol_deg_s, max_hold_s=max_hold)
+                    tol_deg_s=math.degrees(tol), max_hold_s=max_hold)
     return TrialResult("pullout", settings, pd.concat(frames), metrics, marks, L_m=ship.L_m,
                        points=pd.DataFrame(rows))
 
 
-def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERSE_RATES_DEG_S,
-                        rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, gain_s=DEFAULT_GAIN_S,
-                        integral_time_s=DEFAULT_INTEGRAL_TIME_S, controller_step_s=DEFAULT_CONTROLLER_STEP_S,
-                        window_s=STEADY_WINDOW_S, tol_deg_s=REVERSE_TOL_DEG_S, max_hold_s=MAX_HOLD_S, sample_s=5.0,
+def default_reverse_rates_deg_s(speed_kn):
+    """Return the reverse spiral's default yaw rates (deg/s) at speed_kn: DEFAULT_REVERSE_RATES_DEG_S
+    (given at 15 kn) scaled with the speed, so that they are the same turns in r' at every speed."""
+    factor = validate.speed_kn("speed_kn", speed_kn) / REFERENCE_SPEED_KN
+    return tuple(float(f"{x * factor:.4g}") for x in DEFAULT_REVERSE_RATES_DEG_S)
+
+
+def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=None,
+                        rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, gain_s=None, integral_time_s=None,
+                        controller_step_s=None, window_s=None, tol_deg_s=None, max_hold_s=None, sample_s=5.0,
                         rtol=RTOL, atol=ATOL):
     """Return a TrialResult of the reverse (Bech) spiral: the mean rudder that holds each yaw rate.
 
-    A sampled PI controller on the yaw rate steers through the rate-limited gear: every
+    ``yaw_rates_deg_s=None`` holds DEFAULT_REVERSE_RATES_DEG_S scaled from 15 kn to speed_kn (the
+    same turns in r'). The controller's times default to the ship's own time: gain 6.6 L/V,
+    integral time 3.3 L/V, step 0.22 L/V (300 s, 150 s, 10 s at 15 kn), and the band ``tol_deg_s``
+    to 1.6e-3 in r' (0.002 deg/s at 15 kn). A sampled PI controller on the yaw rate steers through the
+    rate-limited gear: every
     ``controller_step_s`` it sets the command ``gain_s * (e + integral(e) / integral_time_s)`` with
     ``e = r - r_target`` (positive rudder turns to port, so a yaw rate above the target asks for
     more port rudder), clipped to the rudder limit (the integral then stops: no wind-up). The
     targets are held in the given order, each starting from the last. A target is settled when over
     the last ``window_s`` the yaw rate stayed within ``tol_deg_s`` of it and the window's mean
     rudder moved less than 0.01 deg from the window before; that window's mean rudder and yaw rate
-    are recorded. Metrics: the point lists ``rudder_deg``, ``yaw_rate_deg_s``, ``target_yaw_rate_deg_s``
-    and ``total_time_s``.
+    are recorded. Metrics: the point lists ``rudder_deg``, ``yaw_rate_deg_s``, ``target_yaw_rate_deg_s``,
+    ``total_time_s`` and ``unsteady_points`` (targets not settled within ``max_hold_s``).
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s)
-    window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
-    gain = validate.in_range("gain_s", gain_s, 1.0, 1e4, "s")
-    integral_time = validate.in_range("integral_time_s", integral_time_s, 1.0, 1e4, "s")
-    dt = validate.in_range("controller_step_s", controller_step_s, 0.1, window / 4, "s")
+    window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s, tol_prime=REVERSE_TOL_PRIME)
+    l_over_v = ship.L_m / u_c
+
+    def in_ship_time(name, value, default_lv, low_lv, high_lv):
+        if value is None:
+            return default_lv * l_over_v
+        return validate.in_range(name, value, low_lv * l_over_v, high_lv * l_over_v,
+                                 f"s ({low_lv:g} to {high_lv:g} L/V)")
+    gain = in_ship_time("gain_s", gain_s, DEFAULT_GAIN_LV, 0.02, 200.0)
+    integral_time = in_ship_time("integral_time_s", integral_time_s, DEFAULT_INTEGRAL_TIME_LV, 0.02, 200.0)
+    dt = in_ship_time("controller_step_s", controller_step_s, DEFAULT_CONTROLLER_STEP_LV, 0.002, window / 4 / l_over_v)
+    if yaw_rates_deg_s is None:
+        yaw_rates_deg_s = default_reverse_rates_deg_s(speed_kn)
     targets = [validate.in_range("yaw_rates_deg_s", x, -AUTO_LIMIT_DEG_S, AUTO_LIMIT_DEG_S, "deg/s")
                for x in np.atleast_1d(yaw_rates_deg_s).tolist()]
     if not targets:
-        raise ValueError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
+        raise validate.InputError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
     limit = math.radians(gear.max_rudder_deg)
     per_window = max(int(round(window / dt)), 2)
     trajectory = Trajectory()
@@ -282,7 +326,7 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
                     settled = True
                     break
                 if saturated == per_window and abs(rates[-1] - rates[0]) < tol:
-                    raise ValueError(
+                    raise validate.InputError(
                         f"yaw_rates_deg_s: the full rudder ({gear.max_rudder_deg:g} deg) holds only "
                         f"{math.degrees(rates[-1]):.3f} deg/s, not the target {target_deg:g} deg/s; "
                         f"choose yaw rates this ship can turn at")
@@ -292,8 +336,10 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=DEFAULT_REVERS
                      "steady": settled})
     points = pd.DataFrame(rows)
     metrics = {"rudder_deg": points["rudder_deg"].tolist(), "yaw_rate_deg_s": points["r_deg_s"].tolist(),
-               "target_yaw_rate_deg_s": points["target_r_deg_s"].tolist(), "total_time_s": float(t)}
+               "target_yaw_rate_deg_s": points["target_r_deg_s"].tolist(), "total_time_s": float(t),
+               "unsteady_points": int((~points["steady"]).sum())}
     settings = dict(speed_kn=speed_kn, yaw_rates_deg_s=targets, rate_deg_s=rate_deg_s, gain_s=gain,
-                    integral_time_s=integral_time, controller_step_s=dt, window_s=window, tol_deg_s=tol_deg_s)
+                    integral_time_s=integral_time, controller_step_s=dt, window_s=window,
+                    tol_deg_s=math.degrees(tol), max_hold_s=max_hold)
     return TrialResult("reverse_spiral", settings, trajectory.frame(sample_s), metrics, L_m=ship.L_m,
                        points=points)

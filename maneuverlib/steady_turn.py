@@ -20,8 +20,9 @@ from .abs_model import prepare
 from .ship import ship_or_default
 from .units import knots_to_m_s
 
-# Continuation of the steady-turn curve: the largest step in yaw rate between two solves.
-CURVE_STEP_DEG_S = 0.005
+# Continuation of the steady-turn curve: the largest step in nondimensional yaw rate r' = r L / V
+# between two solves (0.005 deg/s at 15 kn); in r' the curve is the same at every speed.
+CURVE_STEP_PRIME = 0.004
 AUTO_LIMIT_DEG_S = 2.0  # the automatic range never goes past this yaw rate
 
 
@@ -109,11 +110,12 @@ def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
     """Return {r: solution} along one side (side = -1 port, +1 starboard), stepping out from r = 0.
 
     ``magnitudes`` are the sizes of the yaw rates wanted on this side (rad/s). With ``auto`` the
-    walk goes on, in CURVE_STEP_DEG_S steps, until the rudder passes its limit or no steady turn
+    walk goes on, in steps of CURVE_STEP_PRIME in r', until the rudder passes its limit or no steady turn
     exists any more; otherwise a wanted yaw rate without a steady turn raises ValueError.
     """
     far = math.radians(AUTO_LIMIT_DEG_S) if auto else max(magnitudes, default=0.0)
-    grid = np.union1d(np.arange(0.0, far + 1e-15, math.radians(CURVE_STEP_DEG_S)), magnitudes)
+    step = CURVE_STEP_PRIME * u_c / model.ship.L_m
+    grid = np.union1d(np.arange(0.0, far + 1e-15, step), magnitudes)
     found, guess = {}, np.array([1.0, 0.0, 0.0])
     for magnitude in grid:
         r = side * float(magnitude)
@@ -167,7 +169,7 @@ def steady_turn_curve(ship=None, speed_kn=15.0, yaw_rates_deg_s=None, max_rudder
 
     At each yaw rate r the surge speed u, the sway speed v and the rudder angle delta that make all
     three accelerations vanish are found by root finding, starting from the straight course and
-    stepping outward in r (at most 0.005 deg/s a step, each solve starting from the last), so that
+    stepping outward in r (at most 0.004 in r' = r L / V a step, each solve starting from the last), so that
     the unstable middle branch is followed like the stable ones. ``yaw_rates_deg_s=None`` walks out
     on both sides until the rudder passes ``max_rudder_deg`` or no steady turn exists. The folds
     are located by brentq on the slope d delta / d r, and the zero-rudder turns by brentq on delta.
