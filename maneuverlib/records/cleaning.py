@@ -10,6 +10,7 @@ A record is a CSV file (``#`` lines are comments) with columns:
 GNSS positions are converted to a local east-north plane tangent to the WGS-84 ellipsoid at the
 first fix (:mod:`maneuverlib.records.geodesy`).
 """
+import io
 import math
 from dataclasses import dataclass
 
@@ -18,7 +19,10 @@ import pandas as pd
 from scipy.ndimage import median_filter
 from scipy.signal import savgol_filter
 
+from .. import validate
+from ..datafiles import MAX_RECORD_BYTES, read_text
 from ..units import knots_to_m_s
+from ..validate import InputError
 from .geodesy import to_local_metres
 
 MIN_ROWS = 20                # below this no smoothing window and no approach can be told apart
@@ -49,12 +53,16 @@ class Record:
 def read_record(path, max_gap_s=5.0, smooth_s=None):
     """Return a Record read from a CSV trial file (see clean_record).
 
-    Raises RecordError with a one-line message for a missing, empty or malformed file.
+    Raises RecordError with a one-line message for a missing, empty or malformed file, and for a
+    path that is a folder, a FIFO or device (never opened), a symlink loop, larger than
+    MAX_RECORD_BYTES or not UTF-8 text (a leading BOM is dropped).
     """
     try:
-        raw = pd.read_csv(path, comment="#")
-    except FileNotFoundError:
-        raise RecordError(f"trial record not found: {path}") from None
+        text = read_text(path, "trial record", "a CSV trial record (time_s, heading_deg, ...)", MAX_RECORD_BYTES)
+    except InputError as error:
+        raise RecordError(str(error)) from None
+    try:
+        raw = pd.read_csv(io.StringIO(text), comment="#")
     except pd.errors.EmptyDataError:
         raise RecordError(f"{path}: the file is empty: no header line and no data rows") from None
     except pd.errors.ParserError as error:
@@ -134,6 +142,13 @@ def smoothing_window_s(t_s, heading_deg):
     return float(min(max(TURN_FOR_WINDOW_DEG / top, floor), (t[-1] - t[0]) / 6))
 
 
+def rudder_median_samples(window):
+    """Return the (odd) length of the rudder's running median for a smoothing window of window
+    samples: a third of it, at least 3 - in the record's own time scale (a Froude-scaled copy gets
+    the same samples), and far shorter than any held rudder level of a trial."""
+    return max(3, _odd(window / 3))
+
+
 def clean_record(raw, source="record", max_gap_s=5.0, smooth_s=None):
     """Return a Record from a raw DataFrame of a trial: validated, in local metres, resampled at the
     median sample interval (across short dropouts) and smoothed with a Savitzky-Golay filter over
@@ -144,6 +159,8 @@ def clean_record(raw, source="record", max_gap_s=5.0, smooth_s=None):
     max_gap_s, latitude or longitude out of range or swapped, time that looks like tenths or
     milliseconds of a second, heading or rudder that look like radians.
     """
+    validate.positive("max_gap_s", max_gap_s)
+    validate.optional(validate.positive, "smooth_s", smooth_s)  # its range needs the sample interval (below)
     if len(raw) == 0:
         raise RecordError(f"{source}: only a header line, no data rows")
     columns = set(raw.columns)
@@ -192,7 +209,10 @@ def clean_record(raw, source="record", max_gap_s=5.0, smooth_s=None):
     heading_in = frame["heading_deg"].to_numpy()
     heading = np.degrees(np.unwrap(np.radians(heading_in)))  # 359 -> 361, not 1
     if has_gnss:
-        swapped_ne = to_local_metres(frame["lon_deg"], frame["lat_deg"])
+        try:
+            swapped_ne = to_local_metres(frame["lon_deg"], frame["lat_deg"])
+        except InputError:  # a longitude beyond 90 deg cannot be a latitude: not swapped
+            swapped_ne = None
     else:
         swapped_ne = (east, north)
     _check_angles(t, north, east, heading_in, heading, frame, position, source, swapped_ne)
@@ -205,17 +225,23 @@ def clean_record(raw, source="record", max_gap_s=5.0, smooth_s=None):
     for c in ("rudder_deg", "speed_kn"):
         if c in frame:
             out[f"raw_{c}"] = resample(frame[c].to_numpy())
-    window_s = smoothing_window_s(grid, out["raw_heading_deg"]) if smooth_s is None else float(smooth_s)
+    span = grid[-1] - grid[0]
+    if smooth_s is None:
+        window_s = smoothing_window_s(grid, out["raw_heading_deg"])
+    else:  # a given window is used as given, or refused: never silently widened to the minimum
+        window_s = validate.in_range("smooth_s", smooth_s, MIN_WINDOW_SAMPLES * dt, span / 4,
+                                     f"s ({MIN_WINDOW_SAMPLES} samples to a quarter of the record)")
     window = max(MIN_WINDOW_SAMPLES, _odd(window_s / dt))
     if len(grid) < 4 * window:
         raise RecordError(f"{source}: {len(grid)} samples are fewer than the {4 * window} that a smoothing "
                           f"window of {window} samples ({window * dt:.3g} s) needs")
     smoothed = {c: _smooth(out[f"raw_{c}"], window) for c in ("north_m", "east_m", "heading_deg")}
     if "raw_rudder_deg" in out:
-        # The rudder moves faster than the ship turns: a shorter window, after a median that drops spikes.
-        r_window = max(5, _odd(window / 3))
-        smoothed["rudder_deg"] = _smooth(median_filter(out["raw_rudder_deg"], size=3, mode="nearest"),
-                                         r_window, 2)
+        # The rudder's levels are what the evaluation reads (the execute, the held angle, the check
+        # heading): a running median keeps every step and ramp where it is and never blends two
+        # levels, at any sample rate; a polynomial smoother would overshoot at each step.
+        smoothed["rudder_deg"] = median_filter(out["raw_rudder_deg"], size=rudder_median_samples(window),
+                                             mode="nearest")
     if "raw_speed_kn" in out:
         smoothed["speed_kn"] = _smooth(out["raw_speed_kn"], window)
     data = pd.DataFrame({**smoothed, **out}, index=pd.Index(grid, name="t_s"))
@@ -268,7 +294,7 @@ def _check_angles(t, north, east, heading_in, heading, frame, position, source, 
             k = int(np.argmax(np.abs(heading_in)))
             raise RecordError(f"{source}: column 'heading_deg' looks like radians (row {k + 1}: {heading_in[k]:.3g}; "
                               "the track's course matches it read as radians); multiply it by 57.2958")
-    swapped = _course_agreement_deg(t, *swapped_ne, heading)
+    swapped = _course_agreement_deg(t, *swapped_ne, heading) if swapped_ne is not None else float("nan")
     if as_given > 60 and swapped < 30:
         a, b = position
         raise RecordError(f"{source}: columns '{a}' and '{b}' look swapped: the track's course differs from "

@@ -7,6 +7,9 @@ import math
 
 import numpy as np
 
+from .. import validate
+from ..validate import InputError
+
 WGS84_A = 6378137.0                 # semi-major axis, m
 WGS84_F = 1 / 298.257223563         # flattening
 WGS84_E2 = WGS84_F * (2 - WGS84_F)  # first eccentricity squared
@@ -20,12 +23,29 @@ def _ecef(lat_deg, lon_deg):
                      n * (1 - WGS84_E2) * np.sin(lat)])
 
 
+def _degrees(name, values, limit):
+    """Return values as a 1-d float array of at least one angle within +-limit deg, or raise InputError."""
+    try:
+        array = np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a sequence of numbers, got {validate.shown(values)}") from None
+    if array.ndim != 1 or array.size == 0:
+        raise InputError(f"{name} must be a sequence of at least one number, got {validate.shown(values)}")
+    bad = np.flatnonzero(~(np.abs(array) <= limit))  # nan is bad too
+    if len(bad):
+        k = int(bad[0])
+        raise InputError(f"{name}[{k}] must be between {-limit:g} and {limit:g} deg, got {float(array[k])!r}")
+    return array
+
+
 def to_local_metres(lat_deg, lon_deg, lat0_deg=None, lon0_deg=None):
     """Return (north_m, east_m) of GNSS fixes in the plane tangent to WGS-84 at (lat0, lon0)
     (default: the first fix)."""
-    lat_deg, lon_deg = np.asarray(lat_deg, float), np.asarray(lon_deg, float)
-    lat0 = lat_deg[0] if lat0_deg is None else lat0_deg
-    lon0 = lon_deg[0] if lon0_deg is None else lon0_deg
+    lat_deg, lon_deg = _degrees("lat_deg", lat_deg, 90.0), _degrees("lon_deg", lon_deg, 180.0)
+    if lat_deg.shape != lon_deg.shape:
+        raise InputError(f"lat_deg and lon_deg must hold as many fixes, got {lat_deg.size} and {lon_deg.size}")
+    lat0 = lat_deg[0] if lat0_deg is None else validate.in_range("lat0_deg", lat0_deg, -90.0, 90.0, "deg")
+    lon0 = lon_deg[0] if lon0_deg is None else validate.in_range("lon0_deg", lon0_deg, -180.0, 180.0, "deg")
     d = _ecef(lat_deg, lon_deg) - _ecef(np.array([lat0]), np.array([lon0]))
     phi, lam = math.radians(lat0), math.radians(lon0)
     east = -math.sin(lam) * d[0] + math.cos(lam) * d[1]
