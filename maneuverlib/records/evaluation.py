@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import validate
 from ..geometry import overshoot_angles, turning_geometry
 from ..results import Mark
 from ..units import knots_to_m_s
@@ -17,6 +18,10 @@ from .execute import Execute, crossing_time, detect_execute, rudder_levels, valu
 
 MAX_ADVANCE_L = 10.0         # plausible upper limits in ship lengths (the IMO limits are 4.5 L and 5 L)
 MAX_TACTICAL_DIAMETER_L = 15.0
+MAX_EXECUTE_UNCERTAINTY_S = 1.0  # a record that cannot place its execute closer than this says so
+LENGTH_RANGE_M = (0.1, 1000.0)   # a ship or a model (the command line's --length-m)
+MAX_RUDDER_ANGLE_DEG = 35.0
+MAX_CHECK_HEADING_DEG = 90.0
 
 
 @dataclass(frozen=True)
@@ -71,22 +76,63 @@ def approach_speed_m_s(record, t_exec):
     return float(np.interp(t_exec, t, v))
 
 
+def given_execute_tolerance_s(detected):
+    """Return how far (s) a given execute may lie from the detected one: the placement's own
+    uncertainty, at least a quarter of the rudder's ramp (the record cannot tell closer)."""
+    ramp = detected.ramp_s if math.isfinite(detected.ramp_s) else 0.0
+    return max(2 * detected.uncertainty_s, 0.25 * ramp)
+
+
 def _execute(record, trial, angle_deg, execute_s):
-    """Return the Execute: detected, or given by execute_s (checked to lie inside the record)."""
+    """Return the Execute: detected, or given by execute_s and checked against the rudder trace.
+
+    A given execute is used for the time only; the rudder's levels (the side and the angle) always
+    come from the trace. It must lie inside the record and, with a rudder column, within
+    given_execute_tolerance_s of the detected execute: otherwise it contradicts the trace (the
+    rudder was still held, or already half way to its angle) and is refused with the reason.
+    """
     t = record.data.index
     if execute_s is None:
         return detect_execute(record, trial, angle_deg)
-    execute_s = float(execute_s)
+    execute_s = validate.finite("execute_s", execute_s)
     if not t[0] <= execute_s < t[-1]:
         raise RecordError(f"{record.source}: execute_s = {execute_s:g} s is outside the record "
                           f"({t[0]:g} to {t[-1]:g} s)")
     if "rudder_deg" not in record.data:
         return Execute(execute_s, float("nan"), float("nan"), "given")
-    before = value_at(record, execute_s, "rudder_deg")
-    # the angle the rudder goes to: its largest excursion within three windows after the execute
-    soon = record.data["rudder_deg"].loc[execute_s: execute_s + 3 * record.smooth_s].to_numpy()
-    after = float(soon[np.argmax(np.abs(soon - before))]) if len(soon) else before
-    return Execute(execute_s, before, after, "given")
+    detected = detect_execute(record, trial, angle_deg)
+    tolerance = given_execute_tolerance_s(detected)
+    gap = execute_s - detected.t_s
+    if abs(gap) > tolerance:
+        rudder = value_at(record, execute_s, "raw_rudder_deg")
+        moved = (rudder - detected.rudder_from_deg) / (detected.rudder_to_deg - detected.rudder_from_deg)
+        state = (f"the rudder is still held at {detected.rudder_from_deg:+.1f} deg then" if gap < 0 else
+                 f"by then the rudder has moved {100 * min(max(moved, 0.0), 1.0):.0f} % of the way to "
+                 f"{detected.rudder_to_deg:+.1f} deg")
+        raise RecordError(f"{record.source}: execute_s = {execute_s:g} s contradicts the rudder trace: {state}; "
+                          f"it starts to move at {detected.t_s:.2f} s ({detected.how}, placed within "
+                          f"+-{tolerance:.2g} s); give that execute, or none")
+    return Execute(execute_s, detected.rudder_from_deg, detected.rudder_to_deg, "given", detected.uncertainty_s,
+                   detected.ramp_s)
+
+
+def _execute_notes(execute):
+    """Return the notes on the execute: where it is, how it was found and how well it is placed."""
+    notes = [f"execute at {execute.t_s:.2f} s ({execute.how}); rudder {execute.rudder_from_deg:.1f} -> "
+             f"{execute.rudder_to_deg:.1f} deg"]
+    if execute.uncertainty_s > MAX_EXECUTE_UNCERTAINTY_S:
+        notes.append(f"at this sample rate the execute is placed only within +-{execute.uncertainty_s:.2g} s "
+                     f"(more than {MAX_EXECUTE_UNCERTAINTY_S:g} s): the times from it carry that uncertainty")
+    return notes
+
+
+def _angle(name, value, high):
+    """Return the size of a commanded angle (deg), or raise InputError unless 0 < value <= high."""
+    number = validate.optional(validate.finite, name, value)
+    if number is not None and not 0 < number <= high:
+        raise validate.InputError(f"{name} must be more than 0 and at most {high:g} deg (the size of the "
+                                  f"angle; the side is read from the record), got {validate.shown(value)}")
+    return number
 
 
 def _check_time(record, name, value, execute):
@@ -102,6 +148,8 @@ def evaluate_circle(record, angle_deg=None, execute_s=None, length_m=None):
     angle_deg: the commanded rudder angle (checked against the record); execute_s: the execute
     instant if known (otherwise detected); length_m: the ship length, for the plausibility checks.
     """
+    angle_deg = _angle("angle_deg", angle_deg, MAX_RUDDER_ANGLE_DEG)
+    length_m = validate.optional(validate.in_range, "length_m", length_m, *LENGTH_RANGE_M, "m")
     execute = _execute(record, "circle", angle_deg, execute_s)
     d = record.data
     t = d.index.to_numpy()
@@ -141,8 +189,8 @@ def evaluate_circle(record, angle_deg=None, execute_s=None, length_m=None):
             if metrics[name] > limit * L:
                 raise RecordError(f"{record.source}: {name} = {metrics[name]:.4g} m is {metrics[name] / L:.1f} L, "
                                   f"more than the plausible {limit:g} L (length_m = {L:g})")
-    notes = (f"execute at {t_e:.2f} s ({execute.how}); rudder {execute.rudder_from_deg:.1f} -> "
-             f"{execute.rudder_to_deg:.1f} deg", f"smoothing window {record.smooth_s:.3g} s")
+    metrics["execute_uncertainty_s"] = execute.uncertainty_s
+    notes = (*_execute_notes(execute), f"smoothing window {record.smooth_s:.3g} s")
     return RecordEvaluation("circle", metrics, marks, "port" if turn < 0 else "starboard", execute, record,
                             settings={"angle_deg": angle_deg}, L_m=L,
                             speed_m_s=approach_speed_m_s(record, t_e), notes=notes)
@@ -172,14 +220,21 @@ def evaluate_zigzag(record, heading_deg=None, rudder_deg=None, execute_s=None, l
     record rounded to a degree - a 10/10 or 20/20 trial); rudder_deg: the commanded rudder angle;
     the first rudder may go to either side. Only overshoots whose extreme the record shows are given.
     """
+    heading_deg = _angle("heading_deg", heading_deg, MAX_CHECK_HEADING_DEG)
+    rudder_deg = _angle("rudder_deg", rudder_deg, MAX_RUDDER_ANGLE_DEG)
+    length_m = validate.optional(validate.in_range, "length_m", length_m, *LENGTH_RANGE_M, "m")
     angle = rudder_deg if rudder_deg is not None else heading_deg
     execute = _execute(record, "zigzag", angle, execute_s)
     d = record.data
     t = d.index.to_numpy()
     t_e = execute.t_s
+    # the rudder's held level about its centre (offset removed), from the trace: it is the check
+    # heading of an a/a zig-zag unless one is given
+    held = abs(execute.rudder_to_deg - rudder_levels(record, "zigzag", rudder_deg)[1])
+    how = ("given" if heading_deg is not None else "the given rudder angle" if rudder_deg is not None
+           else "the rudder's held level, rounded")
     if heading_deg is None:
-        amplitude = abs(execute.rudder_to_deg - rudder_levels(record, "zigzag", rudder_deg)[1])
-        heading_deg = float(round(amplitude)) if rudder_deg is None else abs(float(rudder_deg))
+        heading_deg = float(round(held)) if rudder_deg is None else float(rudder_deg)
     check = float(heading_deg)
     psi0 = approach_heading_deg(record, t_e)
     change = d["heading_deg"].to_numpy() - psi0
@@ -226,11 +281,14 @@ def evaluate_zigzag(record, heading_deg=None, rudder_deg=None, execute_s=None, l
         "period_s": reversals[2] - reversals[0] if len(reversals) >= 3 else float("nan"),
         "reversal_times_s": [r - t_e for r in reversals],
         "execute_s": t_e,
+        "check_heading_deg": check,
+        "rudder_held_deg": held,
+        "execute_uncertainty_s": execute.uncertainty_s,
     }
     _check_time(record, "initial_turning_time_s", metrics["initial_turning_time_s"], t_e)
-    notes = (f"execute at {t_e:.2f} s ({execute.how}); rudder {execute.rudder_from_deg:.1f} -> "
-             f"{execute.rudder_to_deg:.1f} deg", f"check heading {check:g} deg; smoothing window "
-             f"{record.smooth_s:.3g} s", f"{len(reversals)} reversals, {len(extremes)} complete overshoots")
+    notes = (*_execute_notes(execute), f"check heading {check:g} deg ({how}; the rudder is held at {held:.2f} deg "
+             f"about its centre); smoothing window {record.smooth_s:.3g} s",
+             f"{len(reversals)} reversals, {len(extremes)} complete overshoots")
     return RecordEvaluation("zigzag", metrics, marks, "port" if first_side < 0 else "starboard", execute,
                             record, settings={"heading_deg": check, "rudder_deg": rudder_deg},
                             L_m=float("nan") if length_m is None else float(length_m),
@@ -240,6 +298,9 @@ def evaluate_zigzag(record, heading_deg=None, rudder_deg=None, execute_s=None, l
 def evaluate(path_or_record, trial, angle_deg=None, execute_s=None, length_m=None):
     """Return the RecordEvaluation of a record (a path or a Record) for trial "circle" or "zigzag";
     angle_deg is the circle's rudder angle or the zig-zag's angle (rudder = check heading)."""
+    if trial not in ("circle", "zigzag"):
+        raise validate.InputError(f"trial must be 'circle' or 'zigzag', got {validate.shown(trial)}")
+    angle_deg = _angle("angle_deg", angle_deg, MAX_RUDDER_ANGLE_DEG)
     record = path_or_record if isinstance(path_or_record, Record) else read_record(path_or_record)
     if trial == "circle":
         return evaluate_circle(record, angle_deg=angle_deg, execute_s=execute_s, length_m=length_m)

@@ -15,6 +15,9 @@ class Execute:
     rudder_from_deg: float
     rudder_to_deg: float
     how: str
+    # how well the samples place it (s): half a sample for a step, a quarter for a sampled ramp
+    uncertainty_s: float = float("nan")
+    ramp_s: float = float("nan")  # how long the rudder took to reach its angle (s); 0 for a step
 
 
 def crossing_time(t, values, level, start=0):
@@ -58,9 +61,14 @@ def rudder_levels(record, trial, angle_deg):
             raise RecordError(f"{record.source}: the rudder is held at {held:.1f} deg in the turn, "
                               f"not at the commanded {angle_deg:g} deg")
         return held, centre
+    # the two held levels of a zig-zag: the median of the samples near each extreme of the rudder
+    # (a percentile alone would read the noise's tail, and a smoothed peak its overshoot)
     hi, lo = np.percentile(rudder, [97, 3])
-    centre = 0.5 * (hi + lo)
-    amplitude = abs(angle_deg) if angle_deg is not None else 0.5 * (hi - lo)
+    near = max(0.5, 0.1 * (hi - lo))
+    held_hi = float(np.median(rudder[rudder >= hi - near]))
+    held_lo = float(np.median(rudder[rudder <= lo + near]))
+    centre = 0.5 * (held_hi + held_lo)
+    amplitude = abs(angle_deg) if angle_deg is not None else 0.5 * (held_hi - held_lo)
     return amplitude, centre
 
 
@@ -115,10 +123,12 @@ def detect_execute(record, trial="circle", angle_deg=None):
     seg_t, seg = t[lo_i: hi_i + 1], direction * (raw[lo_i: hi_i + 1] - before) / abs(span)
     t20, t50, t80 = (crossing_time(seg_t, seg, f) for f in (0.2, 0.5, 0.8))
     if None in (t20, t50, t80):
-        t_exec, how = float(t[k]), "start of the smoothed rudder movement"
+        t_exec, how, ramp, unsure = float(t[k]), "start of the smoothed rudder movement", float("nan"), dt
     elif t80 - t20 <= 0.6 * dt * 1.01:
-        t_exec, how = t50, "mid-level of a rudder step"
+        t_exec, how, ramp, unsure = t50, "mid-level of a rudder step", 0.0, dt / 2
     else:
-        t_exec = t20 - 0.2 * (t80 - t20) / 0.6
+        ramp = (t80 - t20) / 0.6
+        t_exec = t20 - 0.2 * ramp
         how = "start of the rudder ramp"
-    return Execute(float(t_exec), before, float(target), how)
+        unsure = dt / 4 if ramp >= 3 * dt else dt / 2  # a ramp over a few samples is timed like a step
+    return Execute(float(t_exec), before, float(target), how, float(unsure), float(ramp))

@@ -7,6 +7,7 @@ import pandas as pd
 from scipy.optimize import least_squares
 from scipy.signal import lfilter
 
+from .. import validate
 from .cleaning import RecordError
 from .evaluation import approach_speed_m_s, evaluate_zigzag
 from .execute import detect_execute
@@ -52,6 +53,18 @@ def _nomoto_response(t, delta_rad, gain, inv_t, r0, psi0_deg):
     return psi0_deg + np.degrees(np.concatenate([[0.0], np.cumsum(step)]))
 
 
+def _check_reversing(record, before, after):
+    """Raise RecordError unless the rudder after the execute goes to both sides of where it was
+    before it (a zig-zag): a held rudder (a turning circle) does not determine K and T apart."""
+    level = float(np.median(before[-20:])) if len(before) else float(after[0])
+    up, down = float(np.max(after - level)), float(-np.min(after - level))
+    if min(up, down) < 0.5 * max(up, down):
+        far = level + (up if up >= down else -down)
+        raise RecordError(f"{record.source}: a Nomoto fit needs a zig-zag, but after the execute the rudder goes "
+                          f"from {level:+.1f} to {far:+.1f} deg and does not reverse (a turning circle?); a held "
+                          "rudder cannot tell K from T")
+
+
 def fit_nomoto(record, execute_s=None, until_s=None, L_m=None, speed_m_s=None):
     """Return the NomotoFit of a zig-zag record from the execute to until_s (default: the third
     reversal, one period, or the record's end): K, T and the rudder offset by least squares on the
@@ -60,7 +73,13 @@ def fit_nomoto(record, execute_s=None, until_s=None, L_m=None, speed_m_s=None):
     d = record.data
     if "rudder_deg" not in d:
         raise RecordError(f"{record.source}: no rudder_deg column: a Nomoto fit needs the rudder")
-    t_e = detect_execute(record, "zigzag").t_s if execute_s is None else float(execute_s)
+    if execute_s is None:
+        try:
+            t_e = detect_execute(record, "zigzag").t_s
+        except RecordError:  # not a zig-zag's rudder: find its one movement, and say below why it cannot be fitted
+            t_e = detect_execute(record, "circle").t_s
+    else:
+        t_e = validate.finite("execute_s", execute_s)
     if until_s is None:
         try:
             reversals = evaluate_zigzag(record, execute_s=t_e).metrics["reversal_times_s"]
@@ -70,6 +89,7 @@ def fit_nomoto(record, execute_s=None, until_s=None, L_m=None, speed_m_s=None):
     # An unstable ship's open-loop response drifts away from the record over many periods: one
     # period holds what a first-order model can say.
     part = d.loc[t_e:until_s]
+    _check_reversing(record, d.loc[:t_e, "raw_rudder_deg"].to_numpy(), part["raw_rudder_deg"].to_numpy())
     t = part.index.to_numpy()
     delta = np.radians(part["raw_rudder_deg"].to_numpy())
     psi = part["raw_heading_deg"].to_numpy()
@@ -100,6 +120,9 @@ def fit_nomoto(record, execute_s=None, until_s=None, L_m=None, speed_m_s=None):
     sol = least_squares(residual, start, x_scale=scale, method="lm")
     gain, inv_t, off = sol.x
     K, T = gain / inv_t, 1.0 / inv_t
+    if abs(T) < 2 * dt:  # the fit has nothing to tell T from: refuse rather than return it
+        raise RecordError(f"{record.source}: the Nomoto fit gives T = {T:.3g} s, shorter than two samples "
+                          f"({2 * dt:.3g} s): the record does not determine T")
     if speed_m_s is None:
         speed_m_s = approach_speed_m_s(record, t_e)
     time = (L_m / speed_m_s) if L_m else float("nan")
