@@ -188,7 +188,7 @@ def test_nomoto_fit_of_the_course_zigzag_is_unstable_like_the_linear_model():
 def test_circle_evaluation_draws_with_circle_marks():
     evaluation, _ = _evaluate("synthetic_circle_35_starboard_helm.csv")
     assert {"advance_m", "transfer_m", "tactical_diameter_m", "time_to_90_s", "time_to_180_s",
-            "execute_s"} == set(evaluation.metrics)
+            "execute_s", "execute_uncertainty_s"} == set(evaluation.metrics)
     assert all(isinstance(v, float) for v in evaluation.metrics.values())
     ax = plots.record_circle(evaluation)
     assert len(ax.get_legend().get_texts()) >= 5
