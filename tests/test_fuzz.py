@@ -25,14 +25,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from hypothesis import HealthCheck, example, given, settings
+from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
 
 from maneuverlib import (
     balls,
     circle_test,
     cli,
-    criteria,
     initial_turning_test,
     linear,
     modified,
@@ -46,9 +45,8 @@ from maneuverlib import (
     variants,
     zigzag_test,
 )
-from maneuverlib.course import synthetic
 from maneuverlib.datafiles import data_dir
-from maneuverlib.ship import DERIVATIVE_GROUPS, DERIVATIVE_NAMES, default_ship, default_ship_path, load_ship
+from maneuverlib.ship import DERIVATIVE_GROUPS, DERIVATIVE_NAMES, default_ship, load_ship
 from maneuverlib.units import knots_to_m_s
 
 pytestmark = pytest.mark.filterwarnings("error")
@@ -60,7 +58,9 @@ KEEP_AT_LEAST = 0.8
 
 
 def _settings(examples):
+    # no shrinking: a failure is reported as drawn (shrinking a trial's example costs minutes)
     return settings(max_examples=examples, deadline=None, derandomize=True, database=None,
+                    phases=[Phase.explicit, Phase.generate],
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
 
@@ -214,12 +214,13 @@ def test_linear_model_in_ship_time_is_the_same_at_every_speed(speed, scale):
 @kept
 @SOME
 @given(mass=st.floats(1e-3, 10), diameter=st.floats(0.01, 0.5), cd=st.floats(0.1, 2), height=st.floats(1, 200))
+@example(mass=1.0, diameter=0.5, cd=1.0, height=165.0)  # found: at terminal speed, the integrator's last 3e-12
 def test_drop_falls_slower_than_without_drag_and_below_terminal_speed(mass, diameter, cd, height):
     result = completes(lambda: balls.drop(mass_kg=mass, diameter_m=diameter, drag_coefficient=cd, height_m=height),
                        ["mass_kg"])
     if result is not None:
         assert result.fall_time_s > math.sqrt(2 * height / 9.81)
-        assert result.impact_speed_m_s < result.terminal_speed_m_s
+        assert result.impact_speed_m_s <= result.terminal_speed_m_s * (1 + 1e-9)
 
 
 # --- trials in range: they complete with the right physics ------------------------------------------
@@ -242,8 +243,8 @@ def test_circle_turns_to_the_rudder_side_on_a_consistent_circle(speed, rudder, e
     assert 0 < m["steady_speed_ratio"] < 1
     # the steady turning diameter is 2 U / |r| of the steady speed and yaw rate
     speed_m_s = m["steady_speed_ratio"] * knots_to_m_s(speed)
-    assert m["steady_turning_diameter_m"] == pytest.approx(2 * speed_m_s / abs(math.radians(m["steady_yaw_rate_deg_s"])),
-                                                           rel=1e-9)
+    diameter = 2 * speed_m_s / abs(math.radians(m["steady_yaw_rate_deg_s"]))
+    assert m["steady_turning_diameter_m"] == pytest.approx(diameter, rel=1e-9)
 
 
 @kept
@@ -317,7 +318,7 @@ def test_with_an_instant_rudder_the_circle_in_ship_lengths_is_the_same_at_every_
 
 @kept
 @FEW
-@given(speed=SPEEDS, rudder=st.floats(-20, 20).filter(lambda x: not -5.5 < x < 3.5))
+@given(speed=st.floats(2.5, 30), rudder=st.floats(-20, 20).filter(lambda x: not -5.5 < x < 3.5))
 def test_a_held_rudder_settles_on_the_steady_turn_curve(speed, rudder):
     # outside the loop there is one steady turn for a rudder angle; the simulation must end on it
     l_over_v = SHIP.L_m / knots_to_m_s(speed)
@@ -326,6 +327,245 @@ def test_a_held_rudder_settles_on_the_steady_turn_curve(speed, rudder):
         return
     (expected,) = steady_turn_curve(SHIP, speed).yaw_rates_at(rudder)
     assert run.metrics["r_deg_s"] == pytest.approx(expected, rel=1e-3)
+
+
+# --- records: Froude scaling, smoothing and resampling invariance, junk arguments -------------------------
+
+ZIGZAG_FRAME = pd.read_csv(TRIALS / "synthetic_zigzag_10_10.csv", comment="#")
+CIRCLE_FRAME = pd.read_csv(TRIALS / "synthetic_circle_35_port_step.csv", comment="#")
+ZIGZAG_RECORD = records.clean_record(ZIGZAG_FRAME, "zigzag")
+ZIGZAG_METRICS = records.evaluate(ZIGZAG_RECORD, "zigzag").metrics
+CIRCLE_METRICS = records.evaluate(records.clean_record(CIRCLE_FRAME, "circle"), "circle").metrics
+
+
+def _froude(frame, scale):
+    copy = frame.copy()
+    copy["time_s"] /= math.sqrt(scale)
+    copy[["north_m", "east_m"]] /= scale
+    copy["speed_kn"] /= math.sqrt(scale)
+    return copy
+
+
+@kept
+@FEW
+@given(scale=st.floats(1.0, 400.0), kind=st.sampled_from(["zigzag", "circle"]))
+def test_a_froude_scaled_record_gives_the_metrics_scaled(scale, kind):
+    frame, full = (ZIGZAG_FRAME, ZIGZAG_METRICS) if kind == "zigzag" else (CIRCLE_FRAME, CIRCLE_METRICS)
+    model = completes(lambda: records.evaluate(records.clean_record(_froude(frame, scale), "model",
+                                                                    max_gap_s=5.0 / math.sqrt(scale)), kind),
+                      ["model: "])
+    if model is None:
+        return
+    for key, value in full.items():
+        factor = scale if key.endswith("_m") else math.sqrt(scale) if key.endswith("_s") else 1.0
+        np.testing.assert_allclose(np.array(model.metrics[key]) * factor, value, rtol=1e-6, atol=1e-9, err_msg=key)
+
+
+@kept
+@FEW
+@given(factor=st.floats(0.6, 1.6))
+def test_zigzag_metrics_do_not_depend_on_the_smoothing_window(factor):
+    smooth = float(int(ZIGZAG_RECORD.smooth_s * factor) | 1)  # an odd number of 1 s samples
+    record = completes(lambda: records.clean_record(ZIGZAG_FRAME, "zigzag", smooth_s=smooth), ["smooth_s"])
+    if record is None:
+        return
+    m = records.evaluate(record, "zigzag").metrics
+    np.testing.assert_allclose(m["overshoots_deg"], ZIGZAG_METRICS["overshoots_deg"], atol=0.3)  # heading noise
+    assert m["execute_s"] == pytest.approx(ZIGZAG_METRICS["execute_s"], abs=0.5)
+    assert m["check_heading_deg"] == 10.0
+
+
+@kept
+@FEW
+@given(step=st.integers(1, 3), offset=st.integers(0, 2), rate=st.sampled_from([0.5, 1.0]))
+def test_zigzag_metrics_do_not_depend_on_the_sampling(step, offset, rate):
+    # keep every step-th sample (from offset), or resample the 1 Hz record to 2 Hz by interpolation
+    if rate == 0.5:
+        t = np.arange(ZIGZAG_FRAME.time_s.iloc[0], ZIGZAG_FRAME.time_s.iloc[-1], 0.5)
+        frame = pd.DataFrame({c: np.interp(t, ZIGZAG_FRAME.time_s, ZIGZAG_FRAME[c]) for c in ZIGZAG_FRAME.columns})
+    else:
+        frame = ZIGZAG_FRAME.iloc[offset::step].reset_index(drop=True)
+    evaluation = completes(lambda: records.evaluate(records.clean_record(frame, "resampled", max_gap_s=12.0),
+                                                    "zigzag"), ["resampled: "])
+    if evaluation is None:
+        return
+    m = evaluation.metrics
+    np.testing.assert_allclose(m["overshoots_deg"], ZIGZAG_METRICS["overshoots_deg"], atol=0.4)
+    assert m["execute_s"] == pytest.approx(30.0, abs=max(0.5, m["execute_uncertainty_s"]))
+    assert m["check_heading_deg"] == 10.0 and evaluation.turn_side == "port"
+
+
+@kept
+@SOME
+@given(given=st.floats(25.0, 35.0))
+def test_a_given_execute_is_used_within_its_tolerance_and_refused_beyond(given):
+    evaluation = completes(lambda: records.evaluate(ZIGZAG_RECORD, "zigzag", execute_s=given),
+                           ["zigzag: execute_s = "])
+    detected = ZIGZAG_METRICS["execute_s"]
+    inside = abs(given - detected) <= 1.08
+    assert (evaluation is not None) == inside or abs(abs(given - detected) - 1.08) < 0.01
+    if evaluation is not None:
+        assert evaluation.turn_side == "port" and evaluation.metrics["check_heading_deg"] == 10.0
+        np.testing.assert_allclose(evaluation.metrics["overshoots_deg"], ZIGZAG_METRICS["overshoots_deg"], atol=0.3)
+    else:  # refusals were asked for here: count them as kept
+        STATS[_current[-1]] = [STATS[_current[-1]][0] + 1, STATS[_current[-1]][1] - 1]
+
+
+RECORD_ARGS = {"angle_deg": st.floats(1, 35), "execute_s": st.just(None), "length_m": st.floats(0.1, 1000)}
+
+
+@SOME
+@given(name=st.sampled_from(sorted(RECORD_ARGS)), junk=JUNK)
+def test_evaluate_refuses_one_junk_argument_naming_it(name, junk):
+    refused_naming(lambda: records.evaluate(ZIGZAG_RECORD, "zigzag", **{name: junk}), name, "zigzag: ")
+
+
+@SOME
+@given(junk=JUNK, name=st.sampled_from(["smooth_s", "max_gap_s"]))
+def test_clean_record_refuses_one_junk_argument_naming_it(junk, name):
+    refused_naming(lambda: records.clean_record(ZIGZAG_FRAME, "zigzag", **{name: junk}), name)
+
+
+# --- the stability trials --------------------------------------------------------------------------------
+
+@kept
+@RARE
+@given(speed=SPEEDS, rudder=st.floats(8, 35))
+def test_pullout_residuals_are_the_curves_zero_rudder_turns(speed, rudder):
+    result = completes(lambda: pullout_test(None, speed, rudder), ["rudder_deg"])
+    if result is None:
+        return
+    port, _, starboard = steady_turn_curve(SHIP, speed).zero_rudder_deg_s
+    assert result.metrics["unsteady_points"] == 0
+    assert result.metrics["residual_yaw_rate_port_deg_s"] == pytest.approx(port, rel=0.01)
+    assert result.metrics["residual_yaw_rate_starboard_deg_s"] == pytest.approx(starboard, rel=0.01)
+
+
+@kept
+@RARE
+@given(speed=SPEEDS, rudder=st.floats(6, 20))
+def test_spiral_points_outside_the_loop_lie_on_the_curve(speed, rudder):
+    result = completes(lambda: spiral_test(None, speed, rudder_steps_deg=[rudder, 0.0, -rudder]), ["rudder"])
+    if result is None:
+        return
+    curve = steady_turn_curve(SHIP, speed)
+    for row in result.points.itertuples():
+        if abs(row.rudder_deg) > 5:  # outside the loop: one steady turn
+            (expected,) = curve.yaw_rates_at(row.rudder_deg)
+            assert row.r_deg_s == pytest.approx(expected, rel=1e-3)
+    assert result.metrics["unsteady_points"] == 0
+
+
+@SOME
+@given(name=st.sampled_from(["window_s", "tol_deg_s", "max_hold_s", "speed_kn", "rudder_deg"]), junk=JUNK)
+def test_pullout_refuses_one_junk_argument_naming_it(name, junk):
+    refused_naming(lambda: pullout_test(None, **{name: junk}), name)
+
+
+@SOME
+@given(name=st.sampled_from(["gain_s", "integral_time_s", "controller_step_s", "yaw_rates_deg_s", "window_s"]),
+       junk=JUNK)
+def test_reverse_spiral_refuses_one_junk_argument_naming_it(name, junk):
+    if name == "yaw_rates_deg_s" and junk is None:
+        return  # None is the default (the scaled rates): valid, and a long run
+    from maneuverlib import reverse_spiral_test
+    refused_naming(lambda: reverse_spiral_test(None, **{name: junk}, max_hold_s=1.0), name, "max_hold_s")
+
+
+# --- every subcommand of the command line ------------------------------------------------------------------
+
+def run_cli(argv):
+    """Return (exit code, stdout, stderr) of the command line, argparse's exits included."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = cli.main(argv)
+        except SystemExit as stop:
+            code = stop.code
+    return code, out.getvalue(), err.getvalue()
+
+
+VALID = {
+    "drop": {},
+    "throw": {"--no-drag": None},
+    "run": {"--speed-kn": SPEEDS, "--rudder-deg": st.floats(-35, 35), "--duration-s": st.floats(10, 2000)},
+    "circle": {"--speed-kn": SPEEDS, "--rudder-deg": TURN_RUDDERS, "--execute-s": st.floats(0, 300),
+               "--rate-deg-s": st.floats(0.5, 10)},
+    "zigzag": {"--speed-kn": SPEEDS, "--rudder-deg": st.floats(5, 35), "--heading-deg": st.floats(5, 30),
+               "--first-rudder": st.sampled_from(["port", "starboard"])},
+    "pullout": {"--speed-kn": SPEEDS, "--rudder-deg": st.floats(8, 35)},
+    "spiral": {"--speed-kn": SPEEDS, "--rudder-steps-deg": st.floats(6, 20).map(lambda a: f"{a},0,{-a}")},
+    "reverse-spiral": {"--speed-kn": SPEEDS, "--yaw-rates-deg-s": st.just("0")},
+    "evaluate": {"--angle-deg": st.just(10.0), "--length-m": st.floats(100, 400)},
+}
+
+
+@st.composite
+def valid_command_lines(draw, commands):
+    """Return an argv of one subcommand with valid options (a random subset of them)."""
+    command = draw(st.sampled_from(commands))
+    argv = [command, "--json"]
+    if command == "evaluate":
+        argv += [str(TRIALS / "synthetic_zigzag_10_10.csv"), "--trial", "zigzag"]
+    for option, values in VALID[command].items():
+        if draw(st.booleans()):
+            argv += [option] if values is None else [option, str(draw(values))]
+    return argv
+
+
+def _check_valid_run(argv):
+    code, out, err = run_cli(argv)
+    if code == 2 and len(err.strip().splitlines()) == 1 and ("rudder" in err or "with " in err):
+        tally(False)  # the ship cannot do this one (the unstable ship's loop): said in one line
+        return
+    assert code == 0, (argv, err)
+    json.loads(out, parse_constant=_not_a_number)  # NaN and Infinity are not JSON: null says "does not apply"
+    tally(True)
+
+
+def _not_a_number(text):
+    raise AssertionError(f"the JSON holds {text}")
+
+
+@kept
+@SOME
+@given(argv=valid_command_lines(["drop", "throw", "run", "circle", "zigzag", "evaluate"]))
+def test_every_quick_subcommand_with_valid_options_prints_json(argv):
+    _check_valid_run(argv)
+
+
+@kept
+@RARE
+@given(argv=valid_command_lines(["pullout", "spiral", "reverse-spiral"]))
+def test_every_stability_subcommand_with_valid_options_prints_json(argv):
+    _check_valid_run(argv)
+
+
+def test_the_criteria_subcommand_gives_the_imo_table():
+    code, out, _ = run_cli(["criteria", "--json"])
+    rows = json.loads(out)
+    assert code == 0 and {row["criterion"] for row in rows} >= {"turning: advance", "turning: tactical diameter"}
+    assert all(finite(row["value"]) for row in rows)
+
+
+BAD_TEXT = st.one_of(st.sampled_from(["nan", "inf", "-inf", "", "x", "1e300", "-1e300", "0x10"]), st.text(max_size=3))
+
+
+@SOME
+@given(command=st.sampled_from(sorted(set(VALID) - {"drop", "throw"})), data=st.data())
+def test_every_subcommand_refuses_one_bad_option_naming_it(command, data):
+    options = [o for o, v in VALID[command].items() if v is not None and o != "--first-rudder"]
+    if not options:
+        return
+    option = data.draw(st.sampled_from(options))
+    argv = [command, "--json", f"{option}={data.draw(BAD_TEXT)}"]
+    if command == "evaluate":
+        argv[1:1] = [str(TRIALS / "synthetic_zigzag_10_10.csv"), "--trial", "zigzag"]
+    code, out, err = run_cli(argv)
+    if code == 0:
+        return  # text that is a usable number ("0x10" is not: float() refuses it)
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
+    assert f"argument {option}:" in err or option.lstrip("-").replace("-", "_") in err, err
 
 
 def test_fuzz_statistics_table():
