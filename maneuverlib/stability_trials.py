@@ -45,6 +45,9 @@ HYSTERESIS_PRIME = 50 * STEADY_TOL_PRIME
 DEFAULT_GAIN_LV = 6.6
 DEFAULT_INTEGRAL_TIME_LV = 3.3
 DEFAULT_CONTROLLER_STEP_LV = 0.22
+# The same controller in seconds, as it was given at 15 kn (notebook 09's autopilot starts from it).
+DEFAULT_GAIN_S = 300.0
+DEFAULT_INTEGRAL_TIME_S = 150.0
 REVERSE_TOL_PRIME = 1.6e-3  # the yaw rate stays this close to its target over the window (r')
 REVERSE_RUDDER_SETTLE_DEG = 0.01  # and the window's mean rudder moves less than this
 REFERENCE_SPEED_KN = 15.0  # the speed at which DEFAULT_REVERSE_RATES_DEG_S are given
