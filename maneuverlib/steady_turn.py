@@ -23,6 +23,7 @@ from .units import knots_to_m_s
 # Continuation of the steady-turn curve: the largest step in nondimensional yaw rate r' = r L / V
 # between two solves (0.005 deg/s at 15 kn); in r' the curve is the same at every speed.
 CURVE_STEP_PRIME = 0.004
+CURVE_MAX_STEP_DEG_S = 0.005
 AUTO_LIMIT_DEG_S = 2.0  # the automatic range never goes past this yaw rate
 
 
@@ -114,7 +115,8 @@ def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
     exists any more; otherwise a wanted yaw rate without a steady turn raises ValueError.
     """
     far = math.radians(AUTO_LIMIT_DEG_S) if auto else max(magnitudes, default=0.0)
-    step = CURVE_STEP_PRIME * u_c / model.ship.L_m
+    # at most 0.005 deg/s (the step that follows the curve's bend at high speed) and CURVE_STEP_PRIME in r'
+    step = min(CURVE_STEP_PRIME * u_c / model.ship.L_m, math.radians(CURVE_MAX_STEP_DEG_S))
     grid = np.union1d(np.arange(0.0, far + 1e-15, step), magnitudes)
     found, guess = {}, np.array([1.0, 0.0, 0.0])
     for magnitude in grid:
