@@ -316,6 +316,7 @@ def test_with_an_instant_rudder_the_circle_in_ship_lengths_is_the_same_at_every_
     assert here.metrics["time_to_90_s"] * speed == pytest.approx(there.metrics["time_to_90_s"] * 15, rel=1e-4)
 
 
+@pytest.mark.slow
 @kept
 @FEW
 @given(speed=st.floats(2.5, 30), rudder=st.floats(-12, 12).filter(lambda x: not -5.5 < x < 3.5))
@@ -439,6 +440,7 @@ def test_clean_record_refuses_one_junk_argument_naming_it(junk, name):
 
 # --- the stability trials --------------------------------------------------------------------------------
 
+@pytest.mark.slow
 @kept
 @RARE
 @given(speed=SPEEDS, rudder=st.floats(8, 35))
@@ -452,6 +454,7 @@ def test_pullout_residuals_are_the_curves_zero_rudder_turns(speed, rudder):
     assert result.metrics["residual_yaw_rate_starboard_deg_s"] == pytest.approx(starboard, rel=0.01)
 
 
+@pytest.mark.slow
 @kept
 @RARE
 @given(speed=SPEEDS, rudder=st.floats(6, 12))
@@ -545,6 +548,7 @@ def test_every_quick_subcommand_with_valid_options_prints_json(argv):
     _check_valid_run(argv)
 
 
+@pytest.mark.slow
 @kept
 @RARE
 @given(argv=valid_command_lines(["pullout", "spiral", "reverse-spiral"]))
