@@ -61,6 +61,13 @@ def pytest_configure(config):
         os.environ[RUN_VARIABLE] = uuid.uuid4().hex[:12]
 
 
+def pytest_ignore_collect(collection_path, config):
+    """When slow tests are deselected (make check), do not even import a file that SLOW marks whole."""
+    if SLOW.get(collection_path.name) == () and "not slow" in (config.option.markexpr or ""):
+        return True
+    return None
+
+
 def pytest_collection_modifyitems(items):
     """Mark the tests that SLOW lists as slow."""
     for item in items:
