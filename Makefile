@@ -57,15 +57,15 @@ report: venv
 site: venv
 	$(PY) -m maneuverlib.course.site --out build/site
 
-# Re-resolve the newest versions and write them to constraints.txt (then run `make test`).
+# Re-resolve the newest versions once and write both pin lists from that one venv: constraints.txt
+# (everything) and binder/requirements.txt (the library's run-time closure, for Binder and a hub image).
+# Then run `make test`.
 lock:
 	rm -rf build/lock-venv
 	$(PYTHON) -m venv build/lock-venv
 	build/lock-venv/bin/pip install --quiet --upgrade pip
 	build/lock-venv/bin/pip install --quiet -e '.[test,site,demo]'
-	{ echo "# Exact versions CI and \`make lab\` install (pip install -c constraints.txt)."; \
-	  echo "# Refresh with \`make lock\` (see README, 'Keeping the course reproducible')."; \
-	  build/lock-venv/bin/pip freeze --exclude-editable | grep -v '^maneuverlib'; } > constraints.txt
+	build/lock-venv/bin/python scripts/lock.py
 	rm -rf build/lock-venv
 
 # Removes what `make lab`/`make test` installed (the venv holds the kernel and the Lab settings) and

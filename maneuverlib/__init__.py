@@ -2,11 +2,13 @@
 
 From a falling ball (Exercises 1-2) to the nonlinear ABS model of a VLCC and the IMO trials.
 Units: SI and radians inside; names at the boundary carry the unit (``speed_kn``, ``rudder_deg``).
-Positive rudder turns the ship to port. The physics is described in docs/model.md.
+Positive rudder turns the ship to port. The model reference is the course's docs/model.md (in its
+repository and in the student hand-out); the ship's data ship with the package: ``data_path('vlcc.toml')``.
 
 Subpackages: ``maneuverlib.teach`` (self-checks, explorers) and ``maneuverlib.course`` (student
 edition, report, synthetic records).
 """
+from ._version import __version__ as __version__  # one place: maneuverlib/_version.py
 from .abs_model import ModelValidityError, accelerations, hull_forces, hull_forces_prime, prepare
 from .balls import drop, throw
 from .course_stability import pullout_test, reverse_spiral_test, spiral_test, steady_turn_curve
