@@ -69,11 +69,11 @@ def digest(folder):
 @pytest.fixture(scope="module")
 def edition(tmp_path_factory):
     out = tmp_path_factory.mktemp("student")
-    return {p.name: p for p in build_student_edition(out, ROOT / "notebooks")}
+    return {p.name: p for p in build_student_edition(out, ROOT / "notebooks", wheel=False)}
 
 
 def test_every_notebook_with_a_marker_is_in_the_edition(edition):
-    assert sorted(edition) == [p.name for p in MARKED]
+    assert sorted(edition) == sorted([p.name for p in MARKED] + ["00_course.ipynb"])   # and the course map
     assert {"m2_own_problem.ipynb", "m3_report.ipynb"} <= set(edition)   # the assignments' templates
     assert {p.name for p in ALL if p.name[:2].isdigit() and p.stem != "00_course"} <= set(edition)  # the map has none
 
@@ -90,7 +90,7 @@ def test_student_edition_holds_no_solution_line(edition, path):
     assert "YOUR CODE HERE" in text and "raise NotImplementedError" in text
     assert "Exercise: write" not in text
     assert all(c.get("outputs", []) == [] for c in student.cells if c.cell_type == "code")
-    assert student.cells[0].source == EDITION_NOTE          # it says that maneuverlib holds the solutions
+    assert student.cells[0].source.startswith(EDITION_NOTE)  # it says that maneuverlib holds the solutions
     assert "reference solutions" in EDITION_NOTE
     body = [c for c in student.cells[1:] if "from maneuverlib.teach import selfcheck  # noqa" not in c.source]
     assert len(body) == len(solution.cells)
@@ -187,21 +187,21 @@ def test_student_refuses_a_folder_of_notebooks_it_did_not_write(tmp_path, capsys
     (tmp_path / "my_work.ipynb").write_text("{}", encoding="utf-8")
     assert main(["student", "--out", str(tmp_path), "--force"]) == 2
     err = capsys.readouterr().err
-    assert "holds notebooks this command did not write (my_work.ipynb" in err
+    assert "holds files this command did not write (my_work.ipynb" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["my_work.ipynb"]
 
 
 def test_student_never_overwrites_without_force(tmp_path, capsys):
     out = tmp_path / "edition"
-    assert main(["student", "--out", str(out)]) == 0
+    assert main(["student", "--out", str(out), "--no-wheel"]) == 0
     assert (out / MARKER_FILE).exists()
     mine = out / "01_free_fall.ipynb"
     mine.write_text(mine.read_text(encoding="utf-8").replace("YOUR CODE HERE", "my answer"), encoding="utf-8")
     capsys.readouterr()
-    assert main(["student", "--out", str(out)]) == 2
+    assert main(["student", "--out", str(out), "--no-wheel"]) == 2
     assert "pass --force to replace them" in capsys.readouterr().err
     assert "my answer" in mine.read_text(encoding="utf-8")        # the student's work is still there
-    assert main(["student", "--out", str(out), "--force"]) == 0
+    assert main(["student", "--out", str(out), "--force", "--no-wheel"]) == 0
     assert "my answer" not in mine.read_text(encoding="utf-8")
 
 
