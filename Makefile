@@ -13,7 +13,7 @@ TEST_STAMP    := $(VENV)/.test-stamp
 # (nbval runs a notebook's cells in one kernel), and the slowest tests listed at the end.
 PYTEST_ARGS ?= -n 2 --dist loadfile --durations=15
 
-.PHONY: lab test venv runtime lock bench student report site demo clean
+.PHONY: lab test venv runtime lock bench student report site demo hub wheel clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -50,6 +50,17 @@ demo: venv
 student: venv
 	$(PY) -m maneuverlib student --out build/student --force
 
+# A JupyterHub for a class on 127.0.0.1:8000 (docs/instructor.md): students, an instructor, nbgrader's
+# exchange; the proxy is installed from npm (hub/package.json) on first use. Ctrl-C stops it.
+HUB_STUDENTS ?= student1,student2,student3
+hub: venv
+	$(PY) -m maneuverlib.course.hub --students $(HUB_STUDENTS)
+
+# The library's wheel, in dist/ (ignored by git).
+wheel: venv
+	$(PY) -m pip wheel --no-deps --no-build-isolation --quiet --wheel-dir dist .
+	@ls dist/maneuverlib-*.whl
+
 report: venv
 	$(PY) -m maneuverlib report --out build/report --force
 
@@ -73,5 +84,5 @@ lock:
 # Your workspace/ stays: it is your work.
 OLD_KERNEL := $(HOME)/.local/share/jupyter/kernels/maneuverlib
 clean:
-	rm -rf $(VENV) build artifacts maneuverlib.egg-info .ruff_cache
+	rm -rf $(VENV) build dist artifacts maneuverlib.egg-info .ruff_cache
 	@if grep -qs "$(CURDIR)/$(VENV)/" "$(OLD_KERNEL)/kernel.json"; then rm -rf "$(OLD_KERNEL)"; echo "removed $(OLD_KERNEL)"; fi

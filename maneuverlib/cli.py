@@ -3,6 +3,7 @@ import argparse
 import json
 import math
 import sys
+from pathlib import Path
 
 import pandas as pd
 
@@ -194,11 +195,18 @@ def cmd_report(args):
     print(files.pdf if files.pdf else "no PDF: no Chromium found (Debian: apt-get install chromium)")
 
 
+def _record_path(text):
+    """Return the record's path: a file, or else the name of a sample record shipped with the library."""
+    from .datafiles import data_path
+    sample = data_path("trials", text)
+    return sample if not Path(text).exists() and Path(text).name == text and sample.is_file() else text
+
+
 def cmd_evaluate(args):
     from . import plots, records
     from .criteria import judge
-    evaluation = records.evaluate(args.record, args.trial, angle_deg=args.angle_deg, execute_s=args.execute_s,
-                                  length_m=args.length_m)
+    evaluation = records.evaluate(_record_path(args.record), args.trial, angle_deg=args.angle_deg,
+                                  execute_s=args.execute_s, length_m=args.length_m)
     m = evaluation.metrics
     values = {**m, "turn_side": evaluation.turn_side, "execute_found_by": evaluation.execute.how,
               "smoothing_window_s": evaluation.record.smooth_s}
@@ -252,7 +260,8 @@ def build_parser():
     duration = _number(*validate.DURATION_RANGE_S, "s")
 
     def ship_file_option(p):
-        p.add_argument("--ship", metavar="FILE", type=_ship_file, help="ship data file (default: data/vlcc.toml)")
+        p.add_argument("--ship", metavar="FILE", type=_ship_file,
+                       help="ship data file (default: the course's VLCC, vlcc.toml packaged with the library)")
 
     def speed_option(p):
         p.add_argument("--speed-kn", type=_number(MIN_SPEED_KN, MAX_SPEED_KN, "kn"), default=15.0,
@@ -305,7 +314,8 @@ def build_parser():
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
     ship_file_option(p)
     p = add("evaluate", cmd_evaluate, "Assignment M1: evaluate a measured (or synthetic) trial record")
-    p.add_argument("record", metavar="RECORD.csv", help="the trial record (see docs/model.md §12)")
+    p.add_argument("record", metavar="RECORD.csv", help="the trial record (columns: the course's model reference, "
+                   "§12), or the name of a sample shipped with the library, e.g. synthetic_zigzag_10_10.csv")
     p.add_argument("--trial", choices=("circle", "zigzag"), required=True, help="the maneuver in the record")
     p.add_argument("--angle-deg", type=_number(-MAX_RUDDER_DEG, MAX_RUDDER_DEG, "deg"), default=None,
                    help="commanded rudder angle in deg (zig-zag: rudder = check heading, e.g. 10 for 10/10); "
