@@ -2,8 +2,9 @@
 
 From a falling ball (Exercises 1-2) to the nonlinear ABS model of a VLCC and the IMO trials.
 Units: SI and radians inside; names at the boundary carry the unit (``speed_kn``, ``rudder_deg``).
-Positive rudder turns the ship to port. The model reference is the course's docs/model.md (in its
-repository and in the student hand-out); the ship's data ship with the package: ``data_path('vlcc.toml')``.
+Positive rudder turns the ship to port. The model is described in docs/model.md of the course's
+repository (and of the student hand-out), not in this package; the data ship with the package:
+``data_path('vlcc.toml')``, ``data_path('trials', NAME)``.
 
 Subpackages: ``maneuverlib.teach`` (self-checks, explorers) and ``maneuverlib.course`` (student
 edition, report, synthetic records).

@@ -17,6 +17,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from urllib.parse import urlsplit
 
 import nbformat
 import pytest
@@ -118,7 +119,8 @@ def test_a_class_goes_from_release_to_feedback_through_the_hub(hub):
     # every student's server opens on the course map of the hand-out; the instructor's on the course
     for name, s in students.items():
         r = s.get(f"{base[name]}/", allow_redirects=False, timeout=30)
-        assert r.status_code in (301, 302) and r.headers["Location"].endswith("/lab/tree/00_course.ipynb"), r.headers
+        assert r.status_code in (301, 302), r.status_code
+        assert urlsplit(r.headers["Location"]).path == f"/user/{name}/lab/tree/00_course.ipynb", r.headers
         listing = {item["name"] for item in s.get(f"{base[name]}/api/contents/", timeout=30).json()["content"]}
         assert {"00_course.ipynb", "01_free_fall.ipynb", "data", "docs"} <= listing
     teacher = _as(requests.Session, tokens[INSTRUCTOR])

@@ -6,6 +6,8 @@ nothing can come from the source tree.
 """
 import json
 import os
+import re
+import shlex
 import subprocess
 import sys
 import zipfile
@@ -88,3 +90,44 @@ def test_course_tooling_outside_a_checkout_fails_with_one_clear_line(installed):
     out = run_installed(installed, "-m", "maneuverlib", "student", "--out", "student")
     assert out.returncode == 2
     assert len(out.stderr.strip().splitlines()) == 1 and "source checkout" in out.stderr
+
+
+def test_the_installed_wheel_knows_its_version(installed):
+    from maneuverlib._version import __version__
+    wheel, site, _ = installed
+    assert wheel.name == f"maneuverlib-{__version__}-py3-none-any.whl"
+    out = run_installed(installed, "-c", "import maneuverlib; print(maneuverlib.__version__, maneuverlib.__file__)")
+    version, where = out.stdout.split()
+    assert version == __version__ and Path(where).is_relative_to(site)
+
+
+def test_help_points_to_no_file_a_wheel_lacks(installed):
+    script = ("import maneuverlib, pydoc; print(pydoc.render_doc(maneuverlib, renderer=pydoc.plaintext))\n"
+              "from maneuverlib.cli import build_parser\n"
+              "parser = build_parser(); print(parser.format_help())\n"
+              "for action in parser._subparsers._group_actions:\n"
+              "    for sub in action.choices.values(): print(sub.format_help())")
+    out = run_installed(installed, "-c", script)
+    assert out.returncode == 0, out.stderr
+    text = out.stdout
+    assert "data/vlcc.toml" not in text and "data/trials" not in text        # the wheel's data have no data/ folder
+    for mention in re.finditer(r"docs/model\.md", text):                   # only as the repository's file
+        assert "repository" in text[max(0, mention.start() - 200): mention.end() + 200]
+
+
+def test_the_readmes_command_line_examples_run_from_the_wheel(installed):
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = readme.split("Help on the command line:", 1)[1].split("```bash", 1)[1].split("```", 1)[0]
+    commands = [shlex.split(line.split("#")[0]) for line in block.splitlines() if line.strip()]
+    assert len(commands) >= 5 and any("evaluate" in c for c in commands)
+    for command in commands:
+        assert command[:3] == [".venv/bin/python", "-m", "maneuverlib"], command
+        out = run_installed(installed, *command[1:])
+        assert out.returncode == 0, (command, out.stderr[-1000:])
+
+
+def test_make_wheel_writes_to_dist_which_git_ignores():
+    makefile = (ROOT / "Makefile").read_text(encoding="utf-8")
+    wheel_rule = makefile.split("\nwheel:", 1)[1].split("\n\n", 1)[0]
+    assert "--wheel-dir dist" in wheel_rule
+    assert "dist/" in (ROOT / ".gitignore").read_text(encoding="utf-8").splitlines()
