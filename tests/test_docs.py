@@ -23,6 +23,9 @@ EXAMPLE_NAMES = {
     "x.ipynb": "a scratch notebook a test writes into its own git repository",
     "01_a.updated-2027-02-01-2.ipynb": "the name of a second update a workspace test expects",
     "missing.toml": "a ship file the bad-input tests name because it does not exist",
+    "class.csv": "the instructor's students file for `python -m maneuverlib course` (docs/instructor.md)",
+    "grades.csv": "what `nbgrader export` writes (docs/instructor.md)",
+    "your_record.csv": "a student's own record in the hand-out (m1's note, maneuverlib/course/student.py)",
     "nbgrader_config.py": "the config file an instructor's nbgrader course folder holds (README, test_nbgrader)",
 }
 

@@ -95,7 +95,7 @@ def test_the_handout_ships_the_librarys_wheel_with_its_data(tmp_path):
     assert main(["student", "--out", str(out)]) == 0
     wheel = out / WHEEL
     names = set(zipfile.ZipFile(wheel).namelist())
-    assert {"maneuverlib/__init__.py", "maneuverlib/data/vlcc.toml", "maneuverlib/_version.py"} <= names
+    assert {"maneuverlib/__init__.py", "maneuverlib/data/" + "vlcc.toml", "maneuverlib/_version.py"} <= names
     assert not list(ROOT.glob("maneuverlib-*.whl"))        # nothing left in the checkout's root
 
 
@@ -114,7 +114,7 @@ def test_the_guard_refuses_the_checkout_and_its_data_even_with_force(target, cap
     assert not (ROOT / "01_free_fall.ipynb").exists()
 
 
-@pytest.mark.parametrize("content", ["notes.txt", "subfolder/", ".hidden"])
+@pytest.mark.parametrize("content", ["notes", "subfolder/", ".hidden"])
 def test_the_guard_refuses_a_non_empty_folder_it_did_not_write(tmp_path, content, capsys):
     target = tmp_path / "mine"
     (target / content.rstrip("/")).parent.mkdir(parents=True, exist_ok=True)

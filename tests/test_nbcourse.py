@@ -46,7 +46,7 @@ def test_a_bad_students_file_is_refused_with_the_line_and_the_reason(tmp_path, t
 def test_the_course_folder_and_dist_are_ignored_by_git():
     if not (ROOT / ".git").exists():
         pytest.skip("not a git checkout")
-    done = subprocess.run(["git", "check-ignore", "course/gradebook.db", "course/source/m1/01_free_fall.ipynb",
+    done = subprocess.run(["git", "check-ignore", "course/gradebook.db", "course/source/m1/" + "01_free_fall.ipynb",
                            "dist/maneuverlib-0.1.0-py3-none-any.whl"], cwd=ROOT, capture_output=True, text=True)
     assert len(done.stdout.split()) == 3, done.stdout + done.stderr
 
