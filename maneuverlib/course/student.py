@@ -31,6 +31,7 @@ import nbformat
 
 from .._version import __version__
 from ..datafiles import data_dir
+from ..teach.grading import with_hidden_test
 from .paths import notebooks_dir as default_notebooks_dir
 from .paths import repository_root
 
@@ -108,8 +109,8 @@ python -m venv .venv
 - `docs/model.md`: the model reference the notebooks cite as `docs/model.md §N`.
 """
 
-GUARD_IMPORT = ("from maneuverlib.teach import selfcheck  # noqa: F401 - cells that depend on an unwritten "
-                "exercise then say so")
+GUARD_IMPORT = ("from maneuverlib.teach import selfcheck\n"
+                "selfcheck.install_cell_guard()  # a cell that needs an unwritten or failed exercise names it")
 
 
 class EditionError(ValueError):
@@ -182,7 +183,7 @@ def student_notebook(nb, name=None):
     note = "\n\n".join(n for n in (EDITION_NOTE, INSTALL_NOTE, HANDOUT_NOTES.get(name)) if n)
     head = [nbformat.v4.new_markdown_cell(note)]
     head[0].id = _new_id(nb)
-    if total and not any("maneuverlib.teach import selfcheck" in c.source for c in nb.cells if c.cell_type == "code"):
+    if total:   # the course map has no exercise to guard
         guard = nbformat.v4.new_code_cell(GUARD_IMPORT)
         guard.id = _new_id(nb)
         head.append(guard)
@@ -357,8 +358,10 @@ def nbgrader_notebook(nb, stem, points=1):
     """Return (a copy of nb with nbgrader metadata derived from the markers, total points).
 
     Cells with a solution region become answer cells (solution, unlocked); cells that run a
-    self-check become autograded test cells (grade, locked, ``points`` each); every other cell is
-    left alone. The explorer cells (widgets) and the markdown heading just before them are dropped.
+    self-check become autograded test cells (grade, locked, ``points`` each) with a hidden test of
+    stored reference values (:mod:`maneuverlib.teach.grading`); every other cell is left alone. The
+    edition's note and the cell guard open the notebook. The explorer cells (widgets) and the
+    markdown heading just before them are dropped.
     """
     nb = nbformat.from_dict(nb)
     cells, total, answers, checks = [], 0, 0, 0
@@ -379,10 +382,15 @@ def nbgrader_notebook(nb, stem, points=1):
             elif CHECK.search(cell.source):
                 checks += 1
                 total += points
+                cell.source = with_hidden_test(cell.source)  # the graded decision: stored reference values
                 cell.metadata["nbgrader"] = _nbgrader(solution=False, grade=True, locked=True, points=points,
                                                       grade_id=f"{stem}-check-{checks}")
         cells.append(cell)
-    nb.cells = cells
+    # The release keeps the note on what the library holds, and the guard (after the loop: not a graded cell).
+    head = [nbformat.v4.new_markdown_cell(EDITION_NOTE), nbformat.v4.new_code_cell(GUARD_IMPORT)]
+    for cell in head:
+        cell.id = _new_id(nb)
+    nb.cells = head + cells
     return nb, total
 
 
