@@ -66,9 +66,10 @@ def hub(tmp_path_factory):
     finally:
         process.send_signal(signal.SIGTERM)        # the hub stops the users' servers and the proxy
         try:
-            process.wait(timeout=60)
+            process.wait(timeout=120)
         except subprocess.TimeoutExpired:
             os.killpg(process.pid, signal.SIGKILL)
+            process.wait()                          # reaped: no zombie, no ResourceWarning
         log.close()
 
 
