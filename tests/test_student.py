@@ -111,7 +111,7 @@ def test_student_notebook_stops_at_its_first_exercise(edition, path):
     assert placeholder_messages(nb)[0] in shown.evalue
     ran = [k for k, c in enumerate(nb.cells) if c.cell_type == "code" and c.execution_count is not None]
     # A blank number stops its own cell; a blank function stops the next code cell, which calls it.
-    after = next(k for k, c in enumerate(nb.cells) if k > first and c.cell_type == "code")
+    after = next((k for k, c in enumerate(nb.cells) if k > first and c.cell_type == "code"), first)
     assert max(ran) in (first, after), f"stopped at cell {max(ran)}, first exercise is cell {first}"
 
 
