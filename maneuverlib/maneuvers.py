@@ -40,13 +40,19 @@ STEADY_WINDOW_LV = 5.0
 STEADY_TOLERANCE = 1e-3
 
 
+@functools.lru_cache(maxsize=16)
+def _prepared(ship):
+    """Return prepare(ship), once per ship: inverting the mass matrix was about 2 % of a turning circle."""
+    return prepare(ship)
+
+
 def trial_setup(ship, speed_kn, rate_deg_s, environment=None):
     """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs; the model
     is in the environment (a current, a wind) when one is given (docs/model.md §15)."""
     ship = ship_or_default(ship)
     speed = validate.speed_kn("speed_kn", speed_kn)
     gear = SteeringGear(rate_deg_s=rate_deg_s)
-    model = prepare_in(prepare(ship), environment_or_none(environment, speed))
+    model = prepare_in(_prepared(ship), environment_or_none(environment, speed))
     return ship, model, knots_to_m_s(speed), gear
 
 
