@@ -220,15 +220,26 @@ def cmd_criteria(args):
 
 
 def cmd_student(args):
+    from .course.nbcourse import resolve_notebooks
     from .course.student import build_nbgrader_source, build_student_edition
     if args.nbgrader:
-        written = build_nbgrader_source(args.out, names=args.notebooks or None, force=args.force)
+        names = resolve_notebooks(args.notebooks) if args.notebooks else None   # paths, names or numbers
+        written = build_nbgrader_source(args.out, names=names, force=args.force)
     elif args.notebooks:
         raise ValueError("naming notebooks needs --nbgrader (the student edition holds every notebook with exercises)")
     else:
-        written = build_student_edition(args.out, force=args.force)
+        written = build_student_edition(args.out, force=args.force, wheel=not args.no_wheel)
     for path in written:
         print(path)
+
+
+def cmd_course(args):
+    from .course.nbcourse import setup_course
+    config = setup_course(args.out, args.assignment, args.notebooks, students_csv=args.students,
+                          exchange_dir=args.exchange, force=args.force)
+    print(config)
+    print(f"next: cd {config.parent} && nbgrader generate_assignment {args.assignment} && "
+          f"nbgrader release_assignment {args.assignment}   (docs/instructor.md)")
 
 
 def cmd_report(args):
@@ -238,11 +249,18 @@ def cmd_report(args):
     print(files.pdf if files.pdf else "no PDF: no Chromium found (Debian: apt-get install chromium)")
 
 
+def _record_path(text):
+    """Return the record's path: a file, or else the name of a sample record shipped with the library."""
+    from .datafiles import data_path
+    sample = data_path("trials", text)
+    return sample if not Path(text).exists() and Path(text).name == text and sample.is_file() else text
+
+
 def cmd_evaluate(args):
     from . import records
     from .criteria import judge
-    evaluation = records.evaluate(args.record, args.trial, angle_deg=args.angle_deg, execute_s=args.execute_s,
-                                  length_m=args.length_m)
+    evaluation = records.evaluate(_record_path(args.record), args.trial, angle_deg=args.angle_deg,
+                                  execute_s=args.execute_s, length_m=args.length_m)
     m = evaluation.metrics
     values = {**m, "turn_side": evaluation.turn_side, "execute_found_by": evaluation.execute.how,
               "smoothing_window_s": evaluation.record.smooth_s}
@@ -325,7 +343,8 @@ def build_parser():
     duration = _number(*validate.DURATION_RANGE_S, "s")
 
     def ship_file_option(p):
-        p.add_argument("--ship", metavar="FILE", type=_ship_file, help="ship data file (default: data/vlcc.toml)")
+        p.add_argument("--ship", metavar="FILE", type=_ship_file,
+                       help="ship data file (default: the course's VLCC, vlcc.toml packaged with the library)")
 
     def speed_option(p):
         p.add_argument("--speed-kn", type=_number(MIN_SPEED_KN, MAX_SPEED_KN, "kn"), default=15.0,
@@ -412,7 +431,8 @@ def build_parser():
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
     ship_file_option(p)
     p = add("evaluate", cmd_evaluate, "Assignment M1: evaluate a measured (or synthetic) trial record")
-    p.add_argument("record", metavar="RECORD.csv", help="the trial record (see docs/model.md §12)")
+    p.add_argument("record", metavar="RECORD.csv", help="the trial record (columns: the course's model reference, "
+                   "§12), or the name of a sample shipped with the library, e.g. synthetic_zigzag_10_10.csv")
     p.add_argument("--trial", choices=("circle", "zigzag"), required=True, help="the maneuver in the record")
     p.add_argument("--angle-deg", type=_size(MAX_RUDDER_DEG, "deg", "the side is read from the record"), default=None,
                    help=f"size of the commanded rudder angle in deg, more than 0 up to {MAX_RUDDER_DEG:g} (zig-zag: "
@@ -426,11 +446,25 @@ def build_parser():
     p.add_argument("--out", default="build/student", help="output folder (default build/student); never "
                    "notebooks/ or a folder of notebooks it did not write")
     p.add_argument("--force", action="store_true", help="replace files of an earlier edition in --out")
+    p.add_argument("--no-wheel", action="store_true", help="leave the library's wheel out of the hand-out (for a "
+                   "hub or Binder, where the library is installed)")
     p.add_argument("--nbgrader", action="store_true", help="write nbgrader source notebooks (solutions kept, "
                    "cell metadata from the markers) into --out, e.g. course/source/ps1")
     p.add_argument("notebooks", nargs="*", help="with --nbgrader: the notebooks of the assignment (default: all "
                    "with exercises), e.g. 01_free_fall.ipynb 06_circle_test.ipynb")
     p.set_defaults(func=cmd_student)
+    p = sub.add_parser("course", help="set up an nbgrader course: nbgrader_config.py, source/ASSIGNMENT from the "
+                       "chosen notebooks, the students of a CSV (docs/instructor.md)")
+    p.add_argument("notebooks", nargs="+", help="the assignment's notebooks: names, stems, numbers or paths, e.g. "
+                   "01_free_fall 06 notebooks/07_zigzag_test.ipynb")
+    p.add_argument("--out", default="course", help="the course folder (default course/, ignored by git)")
+    p.add_argument("--assignment", required=True, help="the assignment's name, e.g. m1 or week1")
+    p.add_argument("--students", metavar="CSV", help="students to import: a CSV with a header id,first_name,"
+                   "last_name,email")
+    p.add_argument("--exchange", metavar="DIR", help="nbgrader's exchange folder (default OUT/exchange; on a "
+                   "hub, one folder every user can reach)")
+    p.add_argument("--force", action="store_true", help="replace the source notebooks of an earlier set-up")
+    p.set_defaults(func=cmd_course)
     p = sub.add_parser("report", help="run the M3 report notebook and export it to HTML and PDF without code")
     p.add_argument("--out", default="build/report", help="output folder (default build/report)")
     p.add_argument("--force", action="store_true", help="overwrite a report already in the folder")
