@@ -2,7 +2,9 @@
 
 From a falling ball (Exercises 1-2) to the nonlinear ABS model of a VLCC and the IMO trials.
 Units: SI and radians inside; names at the boundary carry the unit (``speed_kn``, ``rudder_deg``).
-Positive rudder turns the ship to port. The physics is described in docs/model.md.
+Positive rudder turns the ship to port. The model is described in docs/model.md of the course's
+repository (and of the student hand-out), not in this package; the data ship with the package:
+``data_path('vlcc.toml')``, ``data_path('trials', NAME)``.
 
 ``__all__`` is what a user of the course needs: the ship, the trials and their results, the
 steady-turn curve, the record evaluation, the IMO criteria and the errors. Every refusal of bad
@@ -13,6 +15,7 @@ The modules stay importable for more (``maneuverlib.linear``, ``maneuverlib.reco
 Subpackages: ``maneuverlib.teach`` (self-checks, explorers; the ``lab`` extra) and
 ``maneuverlib.course`` (student edition, report, website; the ``course`` extra).
 """
+from ._version import __version__ as __version__  # one place: maneuverlib/_version.py
 from .abs_model import ModelValidityError, hull_forces, prepare
 from .balls import drop, throw
 from .criteria import IMOAssessment, criteria_table, imo_criteria, judge

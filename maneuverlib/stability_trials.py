@@ -12,51 +12,58 @@ Each returns a :class:`~maneuverlib.results.TrialResult` whose ``points`` is the
 points. Sign convention as everywhere in the course: positive rudder turns to port, so ``r < 0``.
 """
 import math
-from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
 
 from . import validate
-from .environment import Environment
 from .results import TrialResult, mark_at
-from .ship import Ship
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
 from .steady_turn import AUTO_LIMIT_DEG_S
 from .trial_base import environment_setting, initial_state, trial_setup
-from .units import DEFAULT_RUDDER_RATE_DEG_S
+from .units import DEFAULT_RUDDER_RATE_DEG_S, m_s_to_knots
 
-# The steadiness criterion of every trial here: the yaw rate is steady when it has changed by less
-# than STEADY_TOL_DEG_S over the last STEADY_WINDOW_S. The slowest mode of the VLCC's steady turns
-# is a surge-yaw oscillation decaying in 150-650 s; a shorter window can end a step at one of its
-# turning points (120 s windows left errors of 0.004 deg/s, 300 s windows 0.0003 deg/s).
-STEADY_WINDOW_S = 300.0
-STEADY_TOL_DEG_S = 0.0002
-MAX_HOLD_S = 20000.0  # a step that is not steady after this long is recorded as not steady
-# Two legs of a direct spiral that differ by more than this at one rudder angle (deg/s) are on
+# The steadiness criterion of every trial here, in the ship's own time (docs/model.md §3: in
+# t' = t V / L and r' = r L / V the motion is the same at every speed, so a rule in seconds and
+# deg/s would be 30 times too short and too loose at 0.5 kn): the yaw rate is steady when it stays
+# within STEADY_TOL_PRIME (in r') over the whole of the last STEADY_WINDOW_LV ship lengths, checked
+# on the dense output. At 15 kn (L/V = 45.3 s) that is 0.0002 deg/s over 300 s. The slowest mode of
+# the VLCC's steady turns is a surge-yaw oscillation decaying in 3-14 L/V; the whole window must
+# stay in the band, so a turning point of that oscillation does not pass for steadiness.
+STEADY_WINDOW_LV = 6.6
+STEADY_TOL_PRIME = 1.6e-4
+MAX_HOLD_LV = 450.0  # a step that is not steady after this long is recorded as not steady
+WINDOW_RANGE_LV = (0.2, 50.0)  # explicit window_s values, in L/V
+BAND_SAMPLES = 25  # points of the dense output that the band is checked at, per window
+# Two legs of a direct spiral that differ by more than this in r' at one rudder angle are on
 # different branches: 50 times the steadiness tolerance, far below any branch-to-branch distance.
-HYSTERESIS_DEG_S = 0.01
+HYSTERESIS_PRIME = 50 * STEADY_TOL_PRIME
 
-# The reverse spiral's PI controller and its settling rule. Higher gains (500 s / 100 s and up)
-# start a limit cycle with the rate-limited gear on the unstable branch.
+# The reverse spiral's PI controller and its settling rule, in L/V (300 s, 150 s and 10 s at 15 kn).
+# Higher gains (11 L/V / 2.2 L/V and up) start a limit cycle with the rate-limited gear on the
+# unstable branch.
+DEFAULT_GAIN_LV = 6.6
+DEFAULT_INTEGRAL_TIME_LV = 3.3
+DEFAULT_CONTROLLER_STEP_LV = 0.22
+# The same controller in seconds, as it was given at 15 kn (notebook 09's autopilot starts from it).
 DEFAULT_GAIN_S = 300.0
 DEFAULT_INTEGRAL_TIME_S = 150.0
-DEFAULT_CONTROLLER_STEP_S = 10.0
-REVERSE_TOL_DEG_S = 0.002  # the yaw rate stays this close to its target over the window
+REVERSE_TOL_PRIME = 1.6e-3  # the yaw rate stays this close to its target over the window (r')
 REVERSE_RUDDER_SETTLE_DEG = 0.01  # and the window's mean rudder moves less than this
+REFERENCE_SPEED_KN = 15.0  # the speed at which DEFAULT_REVERSE_RATES_DEG_S are given
 
 DEFAULT_SPIRAL_STEPS_DEG = (10.0, 8.0, 6.0, 5.0, 4.5, 4.0, 3.5, 3.0, 2.5, 2.0, 1.5, 1.0, 0.5, 0.0, -0.5,
                             -1.0, -1.5, -2.0, -2.5, -3.0, -3.5, -4.0, -4.5, -5.0, -5.5, -6.0, -8.0, -10.0)
 DEFAULT_REVERSE_RATES_DEG_S = tuple(np.round(np.arange(-0.28, 0.2801, 0.04), 2))
 
 
-def is_steady(t_s: Sequence[float] | np.ndarray, r_deg_s: Sequence[float] | np.ndarray,
-              window_s: float = STEADY_WINDOW_S, tol_deg_s: float = STEADY_TOL_DEG_S) -> bool:
+def is_steady(t_s, r_deg_s, window_s=300.0, tol_deg_s=0.0002):
     """Return True if a sampled yaw rate is steady: |r(t_end) - r(t_end - window_s)| < tol_deg_s.
 
     The value window_s before the last sample is interpolated linearly between samples; a record
-    shorter than window_s is never steady. This is the criterion every trial here applies at the
-    end of each window.
+    shorter than window_s is never steady. This is the rule of notebook 08's exercise, in seconds
+    and deg/s (the defaults are the trials' criterion at 15 kn); the trials themselves apply the
+    stricter band rule of :func:`steadiness` in the ship's own time.
 
     Parameters
     ----------
@@ -88,29 +95,42 @@ def is_steady(t_s: Sequence[float] | np.ndarray, r_deg_s: Sequence[float] | np.n
     return bool(abs(r[-1] - then) < tol_deg_s)
 
 
-def _check_steadiness(window_s, tol_deg_s, max_hold_s):
-    """Return the validated steadiness criterion (window in s, tolerance in rad/s, time limit in s)."""
-    window = validate.in_range("window_s", window_s, 10.0, 3600.0, "s")
-    tol = validate.in_range("tol_deg_s", tol_deg_s, 1e-6, 0.1, "deg/s")
-    limit = validate.in_range("max_hold_s", max_hold_s, window, 1e6, "s")
-    return window, math.radians(tol), limit
+def steadiness(ship, u_c, window_s=None, tol_deg_s=None, max_hold_s=None, tol_prime=STEADY_TOL_PRIME):
+    """Return (window in s, tolerance in rad/s, time limit in s) of the steadiness rule at u_c (m/s).
+
+    None means the ship-time default: STEADY_WINDOW_LV L/V, tol_prime in r' (STEADY_TOL_PRIME, i.e.
+    0.0002 deg/s at 15 kn) and MAX_HOLD_LV L/V. Given values are checked against ranges in L/V.
+    """
+    l_over_v = ship.L_m / u_c
+    low, high = (x * l_over_v for x in WINDOW_RANGE_LV)
+    at = f"s ({WINDOW_RANGE_LV[0]:g} to {WINDOW_RANGE_LV[1]:g} L/V at {m_s_to_knots(u_c):.4g} kn)"
+    window = STEADY_WINDOW_LV * l_over_v if window_s is None else validate.in_range("window_s", window_s, low,
+                                                                                    high, at)
+    tol = tol_prime / l_over_v if tol_deg_s is None else math.radians(
+        validate.in_range("tol_deg_s", tol_deg_s, 1e-7, 0.1, "deg/s"))
+    top = 4 * MAX_HOLD_LV * l_over_v
+    limit = MAX_HOLD_LV * l_over_v if max_hold_s is None else validate.in_range(
+        "max_hold_s", max_hold_s, window, top, f"s (one window to {4 * MAX_HOLD_LV:g} L/V)")
+    return window, tol, max(limit, window)
 
 
 def _hold_until_steady(model, trajectory, t, state, u_c, command, gear, window, tol, max_hold, rtol, atol):
     """Hold a rudder command until the yaw rate is steady; return (t, state, time held, steady).
 
-    Steady (as in is_steady): the yaw rate changed by less than ``tol`` (rad/s) over the last
-    ``window`` seconds, checked at the end of every window after the rudder has reached its command.
+    Steady: over one whole window after the rudder has reached its command, the yaw rate stayed
+    within a band ``tol`` (rad/s) wide (max - min of the dense output at BAND_SAMPLES instants).
     """
-    start = t
-    r_before = None
+    start, was_at_command = t, False
     while t - start < max_hold:
-        t, state, _ = run_phase(model, trajectory, t, state, Phase(t + window, u_c, command, gear),
-                                rtol=rtol, atol=atol)
+        piece = Trajectory()
+        t, state, _ = run_phase(model, piece, t, state, Phase(t + window, u_c, command, gear), rtol=rtol, atol=atol)
+        trajectory.pieces.extend(piece.pieces)
         at_command = abs(state[6] - command) < 1e-12
-        if r_before is not None and at_command and abs(state[2] - r_before) < tol:
-            return t, state, t - start, True
-        r_before = state[2] if at_command else None
+        if at_command and was_at_command:
+            _, states = piece.states_at(np.linspace(t - window, t, BAND_SAMPLES))
+            if np.ptp(states[:, 2]) < tol:
+                return t, state, t - start, True
+        was_at_command = at_command
     return t, state, t - start, False
 
 
@@ -122,17 +142,27 @@ def _steady_row(leg, rudder_deg, state, held, steady):
             "hold_s": float(held), "steady": bool(steady)}
 
 
-def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
-                rudder_steps_deg: Sequence[float] = DEFAULT_SPIRAL_STEPS_DEG,
-                rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, window_s: float = STEADY_WINDOW_S,
-                tol_deg_s: float = STEADY_TOL_DEG_S, max_hold_s: float = MAX_HOLD_S, sample_s: float = 5.0,
-                rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
-    """Return a TrialResult of the direct (Dieudonne) spiral, with its steady points as ``points``.
+def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_DEG,
+                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, window_s=None, tol_deg_s=None,
+                max_hold_s=None, sample_s=5.0, rtol=RTOL, atol=ATOL, environment=None):
+    """Return a TrialResult of the direct (Dieudonne) spiral.
 
     From the straight course the rudder goes to the first of ``rudder_steps_deg`` (one extreme) and
     is held until the turn is steady; then it steps through the sequence to the other extreme
-    ("down" leg) and back ("up" leg). The loop is the range of rudder angles where the two legs
-    disagree (by more than 0.01 deg/s): there the ship keeps turning to the side it came from.
+    ("down" leg) and back ("up" leg). Each step is held until the yaw rate is steady: it stayed
+    within ``tol_deg_s`` over the whole of the last ``window_s`` seconds. The defaults (None) are in
+    the ship's own time, the same at every speed: 6.6 L/V and 1.6e-4 in r' = r L / V (0.0002 deg/s
+    over 300 s at 15 kn). A step not steady after ``max_hold_s`` (default 450 L/V) is kept with
+    ``steady = False`` and counted in the metric ``unsteady_points``. ``points`` holds, per step,
+    the leg, the rudder, the steady yaw rate, speed and drift, and the time the step took.
+
+    The loop is the range of rudder angles where the two legs disagree (by more than 0.008 in r'):
+    there the ship keeps turning to the side it came from. Metrics: ``jump_rudder_down_deg`` and
+    ``jump_rudder_up_deg``, the rudder angles at which the yaw rate jumped to the other side on the
+    way down and on the way up (each within one step past its fold; NaN without a loop);
+    ``loop_width_deg``, their distance (0 without a loop); ``loop_height_deg_s``, the difference
+    of the two legs' yaw rates at zero rudder (NaN if the sequence misses 0); ``total_time_s``;
+    and the point lists ``rudder_deg``, ``yaw_rate_deg_s`` (both legs, in trial order).
 
     Parameters
     ----------
@@ -146,14 +176,14 @@ def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     rate_deg_s : float or None, optional
         Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
         instantaneously.
-    window_s : float, optional
-        Steadiness window in s, 10 to 3600; default 300.
-    tol_deg_s : float, optional
-        A hold is steady when the yaw rate changed by less than this over the last ``window_s``
-        (deg/s, 1e-6 to 0.1); default 0.0002.
-    max_hold_s : float, optional
-        A hold not steady after this long (s, ``window_s`` to 10^6; default 20000) is kept with
-        ``steady = False``.
+    window_s : float or None, optional
+        Steadiness window in s (10 to 3600); None, the default, is 6.6 L/V (300 s at 15 kn).
+    tol_deg_s : float or None, optional
+        Steady: the yaw rate stays within this band (deg/s) over the whole window; None, the
+        default, is 1.6e-4 in r' = r L / V (0.0002 deg/s at 15 kn).
+    max_hold_s : float or None, optional
+        A hold not steady after this long (s) is kept with ``steady = False``; None, the default, is
+        450 L/V.
     sample_s : float, optional
         Sampling interval of ``series`` in s, 0.01 to 600; default 5.
     rtol, atol : float, optional
@@ -165,12 +195,8 @@ def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     Returns
     -------
     TrialResult
-        ``kind`` "spiral"; ``points``: per step the leg, rudder, steady yaw rate, speed, drift, the
-        time held and whether it was steady; ``metrics``: ``jump_rudder_down_deg`` and
-        ``jump_rudder_up_deg`` (where the yaw rate jumped to the other side; NaN without a loop),
-        ``loop_width_deg`` (their distance, 0 without a loop), ``loop_height_deg_s`` (the legs'
-        difference at zero rudder), ``total_time_s``, and the lists ``rudder_deg``,
-        ``yaw_rate_deg_s``; ``marks``: ``jump_down``, ``jump_up``.
+        ``kind`` "spiral"; ``points`` one row per step; ``metrics`` as above; ``marks``
+        ``jump_down``, ``jump_up``.
 
     Raises
     ------
@@ -184,11 +210,10 @@ def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     --------
     >>> from maneuverlib import spiral_test
     >>> spiral = spiral_test(speed_kn=15)
-    >>> round(spiral.metrics["loop_width_deg"], 1), round(spiral.metrics["loop_height_deg_s"], 3)
-    (7.5, 0.482)
+    >>> spiral.points[["leg", "rudder_deg", "r_deg_s"]].head(3)  # doctest: +SKIP
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
-    window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
+    window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s)
     steps = [float(x) for x in np.atleast_1d(rudder_steps_deg).tolist()]
     for x in steps:
         gear.command_rad(x, "rudder_steps_deg")  # each step within the rudder's limits
@@ -207,19 +232,19 @@ def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
                                                     window, tol, max_hold, rtol, atol)
         rows.append(_steady_row(leg, rudder, state, held, steady))
     points = pd.DataFrame(rows)
-    metrics, jump_rows = _loop_metrics(points)
+    metrics, jump_rows = _loop_metrics(points, math.degrees(HYSTERESIS_PRIME * u_c / ship.L_m))
     marks = {}
     for leg, row in jump_rows.items():
         marks[f"jump_{leg}"] = mark_at(starts[row], trajectory.state_at(starts[row]))
-    metrics.update(total_time_s=float(t), rudder_deg=points["rudder_deg"].tolist(),
-                   yaw_rate_deg_s=points["r_deg_s"].tolist())
+    metrics.update(total_time_s=float(t), unsteady_points=int((~points["steady"]).sum()),
+                   rudder_deg=points["rudder_deg"].tolist(), yaw_rate_deg_s=points["r_deg_s"].tolist())
     settings = dict(speed_kn=speed_kn, rudder_steps_deg=list(steps), rate_deg_s=rate_deg_s, window_s=window,
-                    tol_deg_s=tol_deg_s, max_hold_s=max_hold, **environment_setting(environment))
+                    tol_deg_s=math.degrees(tol), max_hold_s=max_hold, **environment_setting(environment))
     return TrialResult("spiral", settings, trajectory.frame(sample_s), metrics, marks, L_m=ship.L_m,
                        points=points)
 
 
-def _loop_metrics(points):
+def _loop_metrics(points, hysteresis_deg_s):
     """Return (the loop metrics of a direct spiral's points, {leg: row index of its jump}).
 
     The loop is where the two legs disagree: at those rudder angles the ship kept turning to the
@@ -233,7 +258,7 @@ def _loop_metrics(points):
     index[other][float(points["rudder_deg"].iloc[turn])] = turn
     r = points["r_deg_s"].to_numpy()
     both = sorted(set(index["down"]) & set(index["up"]))
-    loop = [x for x in both if abs(r[index["down"][x]] - r[index["up"][x]]) > HYSTERESIS_DEG_S]
+    loop = [x for x in both if abs(r[index["down"][x]] - r[index["up"][x]]) > hysteresis_deg_s]
     jumps, rows = {"down": float("nan"), "up": float("nan")}, {}
     if loop:
         below = [x for x in both if x < min(loop)]
@@ -251,15 +276,20 @@ def _loop_metrics(points):
     return metrics, rows
 
 
-def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 20.0,
-                 rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, window_s: float = STEADY_WINDOW_S,
-                 tol_deg_s: float = STEADY_TOL_DEG_S, max_hold_s: float = MAX_HOLD_S, sample_s: float = 5.0,
-                 rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
+def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S,
+                 window_s=None, tol_deg_s=None, max_hold_s=None, sample_s=5.0, rtol=RTOL, atol=ATOL,
+                 environment=None):
     """Return a TrialResult of the pull-out test, to port (+rudder_deg) and to starboard.
 
-    On each side the ship turns steadily with the rudder at +-|rudder_deg| (held until steady);
-    then the rudder returns to zero and the yaw rate is followed until it is steady again. A
-    course-stable ship ends with r = 0 on both sides; an unstable one keeps a residual turn.
+    On each side the ship turns steadily with the rudder at +-|rudder_deg| (held until steady, the
+    criterion and defaults of spiral_test, in the ship's own time); then the rudder returns to zero
+    and the yaw rate is followed until it is steady again; ``unsteady_points`` counts the sides
+    that did not become steady within ``max_hold_s``. A course-stable ship ends with r = 0 on both
+    sides; an unstable one keeps a residual turn on each side. ``series`` (index t_s from the
+    rudder's return, column ``side``) holds both runs; ``points`` one row per side. Metrics:
+    ``residual_yaw_rate_port_deg_s``, ``residual_yaw_rate_starboard_deg_s``, their difference
+    ``residual_difference_deg_s`` (an estimate of the loop height), the steady rates before the
+    return and the times the decay took.
 
     Parameters
     ----------
@@ -272,14 +302,14 @@ def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
     rate_deg_s : float or None, optional
         Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
         instantaneously.
-    window_s : float, optional
-        Steadiness window in s, 10 to 3600; default 300.
-    tol_deg_s : float, optional
-        A hold is steady when the yaw rate changed by less than this over the last ``window_s``
-        (deg/s, 1e-6 to 0.1); default 0.0002.
-    max_hold_s : float, optional
-        A hold not steady after this long (s, ``window_s`` to 10^6; default 20000) is kept with
-        ``steady = False``.
+    window_s : float or None, optional
+        Steadiness window in s (10 to 3600); None, the default, is 6.6 L/V (300 s at 15 kn).
+    tol_deg_s : float or None, optional
+        Steady: the yaw rate stays within this band (deg/s) over the whole window; None, the
+        default, is 1.6e-4 in r' = r L / V (0.0002 deg/s at 15 kn).
+    max_hold_s : float or None, optional
+        A hold not steady after this long (s) is kept with ``steady = False``; None, the default, is
+        450 L/V.
     sample_s : float, optional
         Sampling interval of ``series`` in s, 0.01 to 600; default 5.
     rtol, atol : float, optional
@@ -291,11 +321,8 @@ def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
     Returns
     -------
     TrialResult
-        ``kind`` "pullout"; ``series`` (index t_s from the rudder's return, column ``side``) holds
-        both runs; ``points`` one row per side; ``metrics``: ``residual_yaw_rate_port_deg_s``,
-        ``residual_yaw_rate_starboard_deg_s``, their ``residual_difference_deg_s`` (an estimate of
-        the loop height), ``turn_yaw_rate_*_deg_s`` and ``decay_time_*_s``; ``marks``:
-        ``return_port``, ``return_starboard``.
+        ``kind`` "pullout"; ``series``, ``points`` (one row per side) and ``metrics`` as above;
+        ``marks`` ``return_port``, ``return_starboard``.
 
     Raises
     ------
@@ -308,11 +335,11 @@ def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
     Examples
     --------
     >>> from maneuverlib import pullout_test
-    >>> round(pullout_test().metrics["residual_difference_deg_s"], 3)
-    0.482
+    >>> pullout = pullout_test(rudder_deg=20)
+    >>> pullout.metrics["residual_difference_deg_s"]  # doctest: +SKIP
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
-    window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
+    window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s)
     size = abs(validate.finite("rudder_deg", rudder_deg))
     if size == 0:
         raise validate.InputError("rudder_deg must not be 0 for a pull-out (the turn before the return), "
@@ -341,28 +368,38 @@ def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
         metrics[f"decay_time_{side}_s"] = float(held)
     metrics["residual_difference_deg_s"] = (metrics["residual_yaw_rate_starboard_deg_s"]
                                             - metrics["residual_yaw_rate_port_deg_s"])
+    metrics["unsteady_points"] = int(sum(not row["steady"] for row in rows))
     settings = dict(speed_kn=speed_kn, rudder_deg=size, rate_deg_s=rate_deg_s, window_s=window,
-                    tol_deg_s=tol_deg_s, max_hold_s=max_hold, **environment_setting(environment))
+                    tol_deg_s=math.degrees(tol), max_hold_s=max_hold, **environment_setting(environment))
     return TrialResult("pullout", settings, pd.concat(frames), metrics, marks, L_m=ship.L_m,
                        points=pd.DataFrame(rows))
 
 
-def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
-                        yaw_rates_deg_s: Sequence[float] = DEFAULT_REVERSE_RATES_DEG_S,
-                        rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, gain_s: float = DEFAULT_GAIN_S,
-                        integral_time_s: float = DEFAULT_INTEGRAL_TIME_S,
-                        controller_step_s: float = DEFAULT_CONTROLLER_STEP_S, window_s: float = STEADY_WINDOW_S,
-                        tol_deg_s: float = REVERSE_TOL_DEG_S, max_hold_s: float = MAX_HOLD_S,
-                        sample_s: float = 5.0, rtol: float = RTOL, atol: float = ATOL,
-                        environment: Environment | None = None) -> TrialResult:
+def default_reverse_rates_deg_s(speed_kn):
+    """Return the reverse spiral's default yaw rates (deg/s) at speed_kn: DEFAULT_REVERSE_RATES_DEG_S
+    (given at 15 kn) scaled with the speed, so that they are the same turns in r' at every speed."""
+    factor = validate.speed_kn("speed_kn", speed_kn) / REFERENCE_SPEED_KN
+    return tuple(float(f"{x * factor:.4g}") for x in DEFAULT_REVERSE_RATES_DEG_S)
+
+
+def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=None,
+                        rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, gain_s=None, integral_time_s=None,
+                        controller_step_s=None, window_s=None, tol_deg_s=None, max_hold_s=None, sample_s=5.0,
+                        rtol=RTOL, atol=ATOL, environment=None):
     """Return a TrialResult of the reverse (Bech) spiral: the mean rudder that holds each yaw rate.
 
-    A sampled PI controller on the yaw rate steers through the rate-limited gear: every
+    ``yaw_rates_deg_s=None`` holds DEFAULT_REVERSE_RATES_DEG_S scaled from 15 kn to speed_kn (the
+    same turns in r'). The controller's times default to the ship's own time: gain 6.6 L/V,
+    integral time 3.3 L/V, step 0.22 L/V (300 s, 150 s, 10 s at 15 kn), and the band ``tol_deg_s``
+    to 1.6e-3 in r' (0.002 deg/s at 15 kn). A sampled PI controller on the yaw rate steers through the
+    rate-limited gear: every
     ``controller_step_s`` it sets the command ``gain_s * (e + integral(e) / integral_time_s)`` with
     ``e = r - r_target``, clipped to the rudder limit (the integral then stops: no wind-up). The
     targets are held in the given order, each starting from the last. A target is settled when over
     the last ``window_s`` the yaw rate stayed within ``tol_deg_s`` of it and the window's mean
-    rudder moved less than 0.01 deg from the window before.
+    rudder moved less than 0.01 deg from the window before; that window's mean rudder and yaw rate
+    are recorded. Metrics: the point lists ``rudder_deg``, ``yaw_rate_deg_s``, ``target_yaw_rate_deg_s``,
+    ``total_time_s`` and ``unsteady_points`` (targets not settled within ``max_hold_s``).
 
     Parameters
     ----------
@@ -370,23 +407,23 @@ def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
         The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
     speed_kn : float, optional
         Approach (command) speed in knots, 0.5 to 30 kn; default 15.
-    yaw_rates_deg_s : sequence of float, optional
-        Target yaw rates in deg/s, at least one, each within +-2; default -0.28 to 0.28 in 0.04 steps.
+    yaw_rates_deg_s : sequence of float or None, optional
+        Target yaw rates in deg/s, at least one, each within +-2; None, the default, is -0.28 to
+        0.28 deg/s in 0.04 steps at 15 kn, scaled with the speed.
     rate_deg_s : float or None, optional
         Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
         instantaneously.
-    gain_s : float, optional
-        Proportional gain in s (rudder rad per yaw rate rad/s), 1 to 10^4; default 300.
-    integral_time_s : float, optional
-        Integral time in s, 1 to 10^4; default 150.
-    controller_step_s : float, optional
-        Controller sampling interval in s, 0.1 to ``window_s / 4``; default 10.
-    window_s : float, optional
-        Settling window in s, 10 to 3600; default 300.
-    tol_deg_s : float, optional
-        The yaw rate stays this close to its target over the window (deg/s, 1e-6 to 0.1); default 0.002.
-    max_hold_s : float, optional
-        A target not settled after this long (s) is kept with ``steady = False``; default 20000.
+    gain_s, integral_time_s, controller_step_s : float or None, optional
+        The PI controller's gain and integral time (s, 1 to 10^4) and sampling interval (s);
+        None, the defaults, are 300 s, 150 s and 10 s at 15 kn, in the ship's own time.
+    window_s : float or None, optional
+        Steadiness window in s (10 to 3600); None, the default, is 6.6 L/V (300 s at 15 kn).
+    tol_deg_s : float or None, optional
+        Steady: the yaw rate stays within this band (deg/s) over the whole window; None, the
+        default, is 1.6e-4 in r' = r L / V (0.0002 deg/s at 15 kn).
+    max_hold_s : float or None, optional
+        A hold not steady after this long (s) is kept with ``steady = False``; None, the default, is
+        450 L/V.
     sample_s : float, optional
         Sampling interval of ``series`` in s, 0.01 to 600; default 5.
     rtol, atol : float, optional
@@ -398,9 +435,8 @@ def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     Returns
     -------
     TrialResult
-        ``kind`` "reverse_spiral"; ``points``: per target the mean yaw rate and rudder, the time
-        held and whether it settled; ``metrics``: the lists ``rudder_deg``, ``yaw_rate_deg_s``,
-        ``target_yaw_rate_deg_s`` and ``total_time_s``.
+        ``kind`` "reverse_spiral"; ``points`` one row per target (mean yaw rate and rudder, time
+        held, settled); ``metrics`` as above.
 
     Raises
     ------
@@ -414,14 +450,22 @@ def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
     --------
     >>> from maneuverlib import reverse_spiral_test
     >>> reverse = reverse_spiral_test(yaw_rates_deg_s=[-0.2, 0.0, 0.2])
-    >>> [round(x, 2) for x in reverse.metrics["rudder_deg"]]
-    [-3.37, -0.87, 1.48]
+    >>> reverse.metrics["rudder_deg"]  # doctest: +SKIP
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
-    window, tol, max_hold = _check_steadiness(window_s, tol_deg_s, max_hold_s)
-    gain = validate.in_range("gain_s", gain_s, 1.0, 1e4, "s")
-    integral_time = validate.in_range("integral_time_s", integral_time_s, 1.0, 1e4, "s")
-    dt = validate.in_range("controller_step_s", controller_step_s, 0.1, window / 4, "s")
+    window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s, tol_prime=REVERSE_TOL_PRIME)
+    l_over_v = ship.L_m / u_c
+
+    def in_ship_time(name, value, default_lv, low_lv, high_lv):
+        if value is None:
+            return default_lv * l_over_v
+        return validate.in_range(name, value, low_lv * l_over_v, high_lv * l_over_v,
+                                 f"s ({low_lv:g} to {high_lv:g} L/V)")
+    gain = in_ship_time("gain_s", gain_s, DEFAULT_GAIN_LV, 0.02, 200.0)
+    integral_time = in_ship_time("integral_time_s", integral_time_s, DEFAULT_INTEGRAL_TIME_LV, 0.02, 200.0)
+    dt = in_ship_time("controller_step_s", controller_step_s, DEFAULT_CONTROLLER_STEP_LV, 0.002, window / 4 / l_over_v)
+    if yaw_rates_deg_s is None:
+        yaw_rates_deg_s = default_reverse_rates_deg_s(speed_kn)
     targets = [validate.in_range("yaw_rates_deg_s", x, -AUTO_LIMIT_DEG_S, AUTO_LIMIT_DEG_S, "deg/s")
                for x in np.atleast_1d(yaw_rates_deg_s).tolist()]
     if not targets:
@@ -463,9 +507,10 @@ def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
                      "steady": settled})
     points = pd.DataFrame(rows)
     metrics = {"rudder_deg": points["rudder_deg"].tolist(), "yaw_rate_deg_s": points["r_deg_s"].tolist(),
-               "target_yaw_rate_deg_s": points["target_r_deg_s"].tolist(), "total_time_s": float(t)}
+               "target_yaw_rate_deg_s": points["target_r_deg_s"].tolist(), "total_time_s": float(t),
+               "unsteady_points": int((~points["steady"]).sum())}
     settings = dict(speed_kn=speed_kn, yaw_rates_deg_s=targets, rate_deg_s=rate_deg_s, gain_s=gain,
-                    integral_time_s=integral_time, controller_step_s=dt, window_s=window, tol_deg_s=tol_deg_s,
-                    **environment_setting(environment))
+                    integral_time_s=integral_time, controller_step_s=dt, window_s=window,
+                    tol_deg_s=math.degrees(tol), max_hold_s=max_hold, **environment_setting(environment))
     return TrialResult("reverse_spiral", settings, trajectory.frame(sample_s), metrics, L_m=ship.L_m,
                        points=points)

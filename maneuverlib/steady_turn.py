@@ -17,12 +17,14 @@ import pandas as pd
 from scipy.optimize import brentq, fsolve
 
 from . import validate
-from .abs_model import accelerations, prepare
+from .abs_model import prepare
 from .ship import Ship, ship_or_default
 from .units import knots_to_m_s
 
-# Continuation of the steady-turn curve: the largest step in yaw rate between two solves.
-CURVE_STEP_DEG_S = 0.005
+# Continuation of the steady-turn curve: the largest step in nondimensional yaw rate r' = r L / V
+# between two solves (0.005 deg/s at 15 kn); in r' the curve is the same at every speed.
+CURVE_STEP_PRIME = 0.004
+CURVE_MAX_STEP_DEG_S = 0.005
 AUTO_LIMIT_DEG_S = 2.0  # the automatic range never goes past this yaw rate
 
 
@@ -110,11 +112,13 @@ def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
     """Return {r: solution} along one side (side = -1 port, +1 starboard), stepping out from r = 0.
 
     ``magnitudes`` are the sizes of the yaw rates wanted on this side (rad/s). With ``auto`` the
-    walk goes on, in CURVE_STEP_DEG_S steps, until the rudder passes its limit or no steady turn
+    walk goes on, in steps of CURVE_STEP_PRIME in r', until the rudder passes its limit or no steady turn
     exists any more; otherwise a wanted yaw rate without a steady turn raises InputError.
     """
     far = math.radians(AUTO_LIMIT_DEG_S) if auto else max(magnitudes, default=0.0)
-    grid = np.union1d(np.arange(0.0, far + 1e-15, math.radians(CURVE_STEP_DEG_S)), magnitudes)
+    # at most 0.005 deg/s (the step that follows the curve's bend at high speed) and CURVE_STEP_PRIME in r'
+    step = min(CURVE_STEP_PRIME * u_c / model.ship.L_m, math.radians(CURVE_MAX_STEP_DEG_S))
+    grid = np.union1d(np.arange(0.0, far + 1e-15, step), magnitudes)
     found, guess = {}, np.array([1.0, 0.0, 0.0])
     for magnitude in grid:
         r = side * float(magnitude)
@@ -170,9 +174,10 @@ def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
 
     At each yaw rate r the surge speed u, the sway speed v and the rudder angle delta that make all
     three accelerations vanish are found by root finding, starting from the straight course and
-    stepping outward in r (at most 0.005 deg/s a step, each solve starting from the last), so that
-    the unstable middle branch is followed like the stable ones. The folds are located by brentq
-    on the slope d delta / d r, and the zero-rudder turns by brentq on delta.
+    stepping outward in r (at most 0.004 in r' = r L / V a step, each solve starting from the last), so that
+    the unstable middle branch is followed like the stable ones. ``yaw_rates_deg_s=None`` walks out
+    on both sides until the rudder passes ``max_rudder_deg`` or no steady turn exists. The folds
+    are located by brentq on the slope d delta / d r, and the zero-rudder turns by brentq on delta.
 
     Parameters
     ----------
@@ -287,9 +292,13 @@ def neutral_rudder(ship: Ship | None = None, speed_kn: float = 15.0) -> NeutralR
     ship = ship_or_default(ship)
     u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
 
+    model = prepare(ship)
+
     def residual(x):
         u, v, delta = x
-        du, dv, dr = accelerations(ship, u, v, 0.0, delta, u_c)
+        if not u > 0:
+            return [1e3, 1e3, 1e3]  # outside the model: push the solver back
+        du, dv, dr = model.rhs(0.0, np.array([u, v, 0.0, 0.0, 0.0, 0.0, delta]), u_c, 0.0)[:3]
         return [du / u_c * 100, dv / u_c * 100, dr * ship.L_m / u_c * 100]
 
     solution, info, ok, message = fsolve(residual, [u_c, 0.0, 0.0], full_output=True, xtol=1e-13)

@@ -4,6 +4,7 @@ if one is given), the straight-ahead state, and the one-line message of a turn t
 Shared by :mod:`maneuverlib.maneuvers`, :mod:`maneuverlib.crash_stop`,
 :mod:`maneuverlib.stability_trials` and :mod:`maneuverlib.autopilot`.
 """
+import functools
 import math
 
 import numpy as np
@@ -17,6 +18,12 @@ from .steady_turn import neutral_rudder
 from .units import knots_to_m_s, rudder_range_text
 
 
+@functools.lru_cache(maxsize=16)
+def _prepared(ship):
+    """Return prepare(ship), once per ship: inverting the mass matrix was about 2 % of a turning circle."""
+    return prepare(ship)
+
+
 def trial_setup(ship: Ship | None, speed_kn: float, rate_deg_s: float | None,
                 environment: Environment | None = None) -> tuple[Ship, Model | EnvironmentModel, float, SteeringGear]:
     """Return (ship, model, u_c in m/s, gear) after validating the common trial inputs; the model
@@ -24,7 +31,7 @@ def trial_setup(ship: Ship | None, speed_kn: float, rate_deg_s: float | None,
     ship = ship_or_default(ship)
     speed = validate.speed_kn("speed_kn", speed_kn)
     gear = SteeringGear(rate_deg_s=rate_deg_s)
-    model = prepare_in(prepare(ship), environment_or_none(environment, speed))
+    model = prepare_in(_prepared(ship), environment_or_none(environment, speed))
     return ship, model, knots_to_m_s(speed), gear
 
 
@@ -55,6 +62,11 @@ def turn_failure(ship, speed_kn, rudder_deg, wanted, turned_deg, target_deg, ela
                     f"|rudder_deg| ({what})")
         return (f"with {rudder_deg:+g} deg rudder the ship turns to {side_name(-wanted)}: the neutral rudder "
                 f"is {neutral:+.2f} deg, so a {side} turn needs rudder_deg {bound} ({what})")
+    if turned_deg < 0:  # it turned the other way, and no rudder within the limits holds it straight
+        return (f"with {rudder_deg:+g} deg rudder the ship turned {-turned_deg:.1f} deg to {side_name(-wanted)}, not "
+                f"to {side}, in {elapsed_s:.0f} s ({elapsed_s / l_over_v:.0f} L/V): no rudder angle holds this "
+                f"ship on a straight course (no neutral rudder; are its rudder derivatives Yd, Nd zero?), "
+                f"so no rudder turns it to {side} ({what})")
     return (f"the heading changed only {turned_deg:.1f} deg of {target_deg:g} deg to {side} in "
             f"{elapsed_s:.0f} s ({elapsed_s / l_over_v:.0f} L/V) with {rudder_deg:+g} deg rudder ({what}); "
             f"a larger |rudder_deg| turns faster")

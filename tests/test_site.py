@@ -2,9 +2,11 @@
 
 The test builds the site with every notebook as a page (so every page's markdown goes through the
 builder) but executes only the lesson it opens, 06 (math, tables, figures and an explorer), to keep
-the suite short; `make site` executes them all. A local HTTP server serves the HTML and a Chromium
+the suite short - and takes that lesson's executed copy from tests/executed.py, the run the notebook
+test made (or makes) anyway; `make site` executes them all. A local HTTP server serves the HTML and a Chromium
 that may load only local addresses opens the front page and the lesson.
 """
+import copy
 import functools
 import http.server
 import re
@@ -12,6 +14,7 @@ import threading
 from pathlib import Path
 
 import pytest
+from executed import executed_notebook
 from offline_browser import offline_page, rendered
 
 from maneuverlib.course.site import LIVE_NOTE, build_site, course_notebooks
@@ -22,7 +25,9 @@ LESSON = "06_circle_test"
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory):
-    return build_site(tmp_path_factory.mktemp("site"), run_only={LESSON})
+    lesson = next(p for p in course_notebooks() if p.stem == LESSON)
+    return build_site(tmp_path_factory.mktemp("site"), executed={LESSON: copy.deepcopy(executed_notebook(lesson))},
+                      run_only={LESSON})
 
 
 @pytest.fixture(scope="module")
@@ -91,3 +96,10 @@ def test_front_page_and_a_lesson_render_equations_and_figures_offline(site, serv
     assert "$" not in text
     # The absolute value inside a table cell's math: the row keeps its two cells and the math renders.
     assert cells == 2 and in_table == 1 and "$" not in row_text
+
+
+def test_every_page_carries_the_course_favicon(site):
+    for page in (site.front_page, site.html_dir / "notebooks" / f"{LESSON}.html"):
+        link = re.search(r'<link rel="icon" href="([^"]+)"', page.read_text(encoding="utf-8"))
+        assert link, f"{page.name} has no favicon link"
+        assert (page.parent / link.group(1)).resolve().is_file(), link.group(1)
