@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.integrate import RK45, OdeSolution
 from scipy.optimize import brentq, fsolve
 
 from . import validate
@@ -35,7 +36,7 @@ from .maneuvers import environment_setting, initial_state, trial_setup
 from .results import TrialResult
 from .ship import ship_or_default
 from .sideslip import reference_resistance
-from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
+from .simulate import ATOL, RTOL, U_MIN_M_S, Trajectory, _StepOutput
 from .units import DEFAULT_RUDDER_RATE_DEG_S, KNOT_M_S, knots_to_m_s
 from .wind import wind_loads
 
@@ -148,21 +149,83 @@ def autopilot_test(ship=None, speed_kn=15.0, heading_deg=0.0, duration_s=1000.0,
         raise validate.InputError(f"controller must be a function like autopilot.pid_step, "
                                   f"got {validate.shown(controller)}")
     target, limit = math.radians(target_deg), math.radians(gear.max_rudder_deg)
-    trajectory, t, state, integral = Trajectory(), 0.0, initial_state(u_c), 0.0
-    while t < duration:
+
+    def command_at(t, state):
+        """Return the controller's command (rad) at a sample, updating the integral; refuse a bad one."""
+        nonlocal integral
         command, integral = controller(gains, wrap_rad(state[5] - target), float(state[2]), integral, dt, limit)
         if not (isinstance(command, float | int) and abs(command) <= limit * (1 + 1e-12)):
             raise validate.InputError(
                 f"the controller's rudder command must be a number of radians between {-limit:.4f} and {limit:.4f} "
                 f"(the gear's {gear.max_rudder_deg:g} deg), got {validate.shown(command)} at t = {t:.0f} s")
-        t, state, _ = run_phase(model, trajectory, t, state, Phase(min(t + dt, duration), u_c, float(command), gear),
-                                rtol=rtol, atol=atol)
+        return float(command)
+
+    integral = 0.0
+    trajectory = _sampled_run(model, initial_state(u_c), u_c, gear, dt, duration, command_at, rtol, atol)
     metrics = _autopilot_metrics(ship, model, trajectory, u_c, target, limit, duration)
     settings = dict(speed_kn=speed_kn, heading_deg=target_deg, duration_s=duration, rate_deg_s=rate_deg_s,
                     step_s=dt, gains=gains)
     settings.update(environment_setting(environment))
     return TrialResult("autopilot", settings, functools.partial(trajectory.frame, sample_s), metrics, L_m=ship.L_m,
                        turn_side="" if target_deg == 0 else ("starboard" if target_deg > 0 else "port"))
+
+
+def _sampled_run(model, state0, u_c, gear, dt, duration, command_at, rtol, atol):
+    """Return the Trajectory of a sampled controller: command_at(t, state) every dt seconds, the gear
+    ramping the rudder towards it at its rate, integrated from t = 0 to duration.
+
+    One RK45 stepper runs the whole trial (what simulate.run_phase does phase by phase, without a
+    restart at every sample - the restarts were nine tenths of the cost): it stops at each sample and
+    at the end of each ramp, known beforehand (gap / rate), so the right-hand side is smooth within
+    every step; at a stop only the rudder's rate, the last row of the derivative, changes, and the
+    step size the error control had reached carries on.
+    """
+    rate_max = gear.rate_rad_s
+    state = np.array(state0, dtype=float)
+    command = command_at(0.0, state)
+    if math.isinf(rate_max):
+        state[6] = command
+    rate = 0.0  # the gear's rate now, read by the right-hand side
+    rhs = model.rhs
+    solver = RK45(lambda t, y: rhs(t, y, u_c, rate), 0.0, state, duration, rtol=rtol, atol=atol)
+    ts, interpolants = [0.0], []
+    sample = 0
+    while True:
+        t, state = solver.t, solver.y
+        gap = command - state[6]
+        if abs(gap) > 1e-12 and not math.isinf(rate_max):
+            rate = math.copysign(rate_max, gap)
+            bound = min((sample + 1) * dt, t + abs(gap) / rate_max, duration)
+        else:
+            rate = 0.0
+            bound = min((sample + 1) * dt, duration)
+        solver.f[6] = rate  # the derivative at t with the gear's new rate (rhs's last row is the rate)
+        solver.t_bound, solver.status = bound, "running" if bound > t else "finished"
+        h_abs = solver.h_abs
+        while solver.status == "running":
+            h_abs = solver.h_abs
+            message = solver.step()
+            if solver.status == "failed":
+                raise RuntimeError(f"integration failed at t = {solver.t:.2f} s: {message}")
+            interpolants.append(_StepOutput(solver.t_old, solver.t, solver.y_old, solver.K.copy()))
+            ts.append(solver.t)
+            if solver.y[0] <= U_MIN_M_S:
+                raise ModelValidityError(
+                    f"surge speed fell to {U_MIN_M_S} m/s at t = {solver.t:.1f} s: the ship has stopped, and "
+                    f"the ABS model is valid only for u > 0 (no astern motion); the simulation ends here")
+        solver.h_abs = max(solver.h_abs, h_abs)  # a step cut short by the stop does not shrink the next
+        if bound < (sample + 1) * dt and bound < duration:  # the ramp ended: the gear stops at the command
+            solver.y[6] = command
+            continue
+        if bound >= duration:
+            break
+        sample += 1
+        command = command_at(solver.t, solver.y)
+        if math.isinf(rate_max):
+            solver.y[6] = command
+    trajectory = Trajectory()
+    trajectory.pieces.append((0.0, float(solver.t), OdeSolution(ts, interpolants)))
+    return trajectory
 
 
 def _autopilot_metrics(ship, model, trajectory, u_c, target, limit, duration):
