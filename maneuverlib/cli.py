@@ -323,7 +323,7 @@ def build_parser():
                    help="rudder execute time in s")
     rate_options(p)
     p.add_argument("--duration-s", type=duration, default=None,
-                   help="duration in s (default: until the turn is steady, docs/model.md §9)")
+                   help="duration in s (default: until the turn is steady, the model reference §9)")
     environment_options(p)
     p = add("zigzag", cmd_zigzag, "Exercise 7: zig-zag test")
     ship_options(p, 10.0)
