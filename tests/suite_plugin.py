@@ -32,6 +32,9 @@ SLOW = {
                                   "test_circle_evaluation_draws"),
     "test_records_cli.py": ("test_evaluate_zigzag_model_record_with_given_angle_and_plot",),
     "test_cli.py": ("test_python_dash_m_maneuverlib_runs_a_subcommand",),  # a fresh interpreter
+    "test_student.py": ("test_m2s_worked_example_runs_in_the_edition",),  # a kernel
+    "test_autopilot_teach.py": ("test_the_explorer_shows_course_keeping",),
+    "test_autopilot.py": ("test_cli_autopilot_json",),
     "test_course_stability.py": ("test_reverse_spiral", "test_a_course_stable_ship_has_no_loop",
                                  "test_direct_spiral_does_not_move_with_tighter_integration",
                                  "test_cli_reverse_spiral", "test_cli_spiral_json"),
