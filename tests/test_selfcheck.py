@@ -275,7 +275,7 @@ def value_answer(name):
     if name == "tactical_diameter_at_20_deg":
         return circle_test(ship, rudder_deg=20).metrics["tactical_diameter_m"] / ship.L_m
     if name == "first_overshoot_stable_ship":
-        return zigzag_test(modified(ship, scale={"Nv": 0.6})).metrics["overshoots_deg"][0]
+        return zigzag_test(modified(ship, scale={"Nv": 0.3})).metrics["overshoots_deg"][0]
     raise KeyError(name)
 
 

@@ -18,6 +18,7 @@ from maneuverlib.course.student import (
     build_student_edition,
     nbgrader_notebook,
     strip_solutions,
+    student_notebook,
 )
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -232,3 +233,18 @@ def test_nbgrader_metadata_is_derived_from_the_markers():
         assert "assert verdict, verdict.message" in cell.source and meta.locked and meta.points == 1
     assert len({c.metadata.nbgrader.grade_id for c in graded}) == len(graded)
     assert not any("explorers" in c.source for c in nb.cells)          # no widgets in a graded notebook
+
+
+def test_answer_cells_of_the_key_are_dropped_from_the_edition_and_graded_by_hand_in_nbgrader():
+    nb = nbformat.v4.new_notebook()
+    question = nbformat.v4.new_markdown_cell("**Why does it turn?** Think of the single screw.")
+    answer = nbformat.v4.new_markdown_cell("Because the single screw pushes the stern sideways.")
+    answer.metadata["tags"] = ["solution"]
+    code = nbformat.v4.new_code_cell(f"{BEGIN}\n# HINT: write x.\nx = 1\n{END}")
+    nb.cells = [question, answer, code]
+    edition, regions = student_notebook(nb)
+    texts = [c.source for c in edition.cells]
+    assert regions == 1 and question.source in texts and answer.source not in texts
+    graded, _ = nbgrader_notebook(nb, "demo")
+    marked = [c for c in graded.cells if c.source == answer.source]
+    assert marked and marked[0].metadata["nbgrader"]["solution"] is True

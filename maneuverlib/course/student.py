@@ -26,6 +26,9 @@ BEGIN = "### BEGIN SOLUTION"
 END = "### END SOLUTION"
 HINT = re.compile(r"^\s*# HINT:")
 MARKER_FILE = ".student-edition"
+# A markdown cell tagged so is an answer of the key (to a "why" or "reflect" question): the lesson asks,
+# the key answers. The edition drops it; nbgrader gets it as a written-answer cell.
+ANSWER_TAG = "solution"
 CHECK = re.compile(r"\bselfcheck\.\w+\(")
 EXPLORER = "maneuverlib.teach.explorers"
 
@@ -81,6 +84,11 @@ def strip_solutions(source):
     return "\n".join(out), count
 
 
+def is_answer_cell(cell):
+    """Return whether a cell is a markdown answer of the key (tagged ANSWER_TAG)."""
+    return cell.cell_type == "markdown" and ANSWER_TAG in cell.get("metadata", {}).get("tags", [])
+
+
 def has_solutions(nb):
     """Return whether a notebook has at least one solution region in a code cell."""
     return any(c.cell_type == "code" and BEGIN in c.source for c in nb.cells)
@@ -102,6 +110,7 @@ def student_notebook(nb):
     that import (second cell), so that cells depending on an unwritten exercise name it.
     """
     nb = nbformat.from_dict(nb)
+    nb.cells = [c for c in nb.cells if not is_answer_cell(c)]
     total = 0
     for cell in nb.cells:
         if cell.cell_type == "code":
@@ -216,6 +225,10 @@ def nbgrader_notebook(nb, stem, points=1):
                 cells.pop()
             continue
         cell = nbformat.from_dict(cell)
+        if is_answer_cell(cell):
+            answers += 1
+            cell.metadata["nbgrader"] = _nbgrader(solution=True, grade=False, locked=False,
+                                                  grade_id=f"{stem}-answer-{answers}")
         if cell.cell_type == "code":
             cell.outputs, cell.execution_count = [], None
             if BEGIN in cell.source:

@@ -725,11 +725,11 @@ def overshoots(student):
 
 
 def first_overshoot_stable_ship(value_deg):
-    """Check the first 10/10 overshoot (deg) of the VLCC with Nv scaled by 0.6 (Exercise 7, things to try)."""
+    """Check the first 10/10 overshoot (deg) of the VLCC with Nv scaled by 0.3 (C > 0: course-stable) (Exercise 7, things to try)."""
     ship = ship_or_default(None)
-    stable = zigzag_test(modified(ship, scale={"Nv": 0.6}), reversals=2).metrics["overshoots_deg"]
+    stable = zigzag_test(modified(ship, scale={"Nv": 0.3}), reversals=2).metrics["overshoots_deg"]
     default = zigzag_test(ship, reversals=2).metrics["overshoots_deg"]
-    mistakes = [("the default ship's first overshoot: scale Nv with modified(ship, scale={'Nv': 0.6})", default[0]),
+    mistakes = [("the default ship's first overshoot: scale Nv with modified(ship, scale={'Nv': 0.3})", default[0]),
                 ("the second overshoot; the prompt asks for the first", stable[1]),
                 ("a negative angle: an overshoot is positive", -stable[0])]
     return _compare_value("first_overshoot_stable_ship", value_deg, stable[0], mistakes, unit=" deg")
