@@ -88,8 +88,11 @@ def circle_marks(result, ax, steady=True):
     foot180 = start + float(np.dot(p180 - start, along)) * along  # the 180 deg point seen on the approach line
     ax.plot(*start, "ks", label="rudder execute")
     ax.annotate("", xy=foot90, xytext=start, arrowprops=dict(arrowstyle="<->", color="C2"))
-    ax.text(*(start + 0.5 * m["advance_m"] * along), f"  advance\n  {m['advance_m']:.0f} m",
-            color="C2", va="center", fontsize=10)
+    # The advance's label sits on the side away from the turn, clear of the track and the transfer label.
+    away = -(p90 - foot90) / max(float(np.hypot(*(p90 - foot90))), 1e-9)
+    ax.annotate(f"advance\n{m['advance_m']:.0f} m", start + 0.5 * m["advance_m"] * along,
+                xytext=tuple(36 * away), textcoords="offset points", color="C2", va="center",
+                ha="left" if away[0] >= 0 else "right", fontsize=10)
     ax.annotate("", xy=p90, xytext=foot90, arrowprops=dict(arrowstyle="<->", color="C1"))
     ax.text(*((foot90 + p90) / 2), f"transfer\n{m['transfer_m']:.0f} m",
             color="C1", ha="center", va="bottom", fontsize=10)

@@ -86,8 +86,8 @@ def penalty_table(betas_deg, ship=None, speed_kn=15.0):
 def speed_at_drift(beta_deg, ship=None, speed_kn=15.0):
     """Return the speed (m/s) along the path at which the hull's along-path force is zero.
 
-    The propeller setting stays that of speed_kn; the drift is held by a force square to the path
-    (a beam wind, say), so only the drag along the path has to be balanced by the propeller.
+    The propeller setting stays that of speed_kn; the drift is held by a force square to the path (not
+    a beam wind, which is square to the hull), so only the force along the path has to balance.
     """
     ship = ship_or_default(ship)
     beta = math.radians(validate.in_range("beta_deg", beta_deg, -60.0, 60.0, "deg"))
