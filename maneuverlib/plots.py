@@ -94,8 +94,10 @@ def circle_marks(result, ax, steady=True):
                 xytext=tuple(36 * away), textcoords="offset points", color="C2", va="center",
                 ha="left" if away[0] >= 0 else "right", fontsize=10)
     ax.annotate("", xy=p90, xytext=foot90, arrowprops=dict(arrowstyle="<->", color="C1"))
-    ax.text(*((foot90 + p90) / 2), f"transfer\n{m['transfer_m']:.0f} m",
-            color="C1", ha="center", va="bottom", fontsize=10)
+    # Beyond the 90 deg point, seen along the approach heading, the track has not been: the label goes there.
+    ax.annotate(f"transfer\n{m['transfer_m']:.0f} m", (foot90 + p90) / 2, xytext=tuple(14 * along),
+                textcoords="offset points", color="C1", ha="center",
+                va="bottom" if along[1] >= 0 else "top", fontsize=10)
     ax.annotate("", xy=p180, xytext=foot180, arrowprops=dict(arrowstyle="<->", color="C3"))
     ax.text(*((foot180 + p180) / 2), f"tactical diameter\n{m['tactical_diameter_m']:.0f} m",
             color="C3", ha="center", va="top", fontsize=10)
@@ -193,7 +195,8 @@ def record_zigzag(evaluation, fit=None, fig=None):
         top.vlines(extreme.t_s, level, value, color="C3", lw=3, alpha=0.7,
                    label="overshoot" if k == 1 else None)
         top.annotate(f"{m['overshoots_deg'][k - 1]:.1f}°", (extreme.t_s, value), textcoords="offset points",
-                     xytext=(6, -12 if value < 0 else 4), fontsize=9, color="C3")
+                     xytext=(0, -6 if value < 0 else 6), ha="center", va="top" if value < 0 else "bottom",
+                     fontsize=9, color="C3")
     bottom.plot(t, d["raw_rudder_deg"], ".", ms=2, color="0.6", label="rudder angle, recorded")
     bottom.plot(t, d["rudder_deg"], color="C1", label="rudder angle (+ = port), smoothed")
     for ax in (top, bottom):

@@ -28,7 +28,26 @@ window.MathJax = {
 </script>
 <script src="{{ resources.mathjax_url }}"></script>
 {%- endblock html_head_js_mathjax -%}
+{%- block extra_css -%}
+{{ super() }}
+<style>
+/* A document to hand in: A4, page numbers, tables that wrap instead of cutting, captions under figures. */
+@page { size: A4; margin: 16mm 15mm 18mm 15mm;
+        @bottom-center { content: "page " counter(page) " of " counter(pages); font-size: 9pt; color: #444; } }
+@media print {
+  body { font-size: 10.5pt; }
+  .jp-OutputArea-output table { font-size: 9pt; }
+  .jp-OutputArea-output img { max-width: 100%; height: auto; }
+  .jp-Cell { break-inside: avoid; }
+  h2, h3 { break-after: avoid; }
+}
+.jp-OutputArea-output table td, .jp-OutputArea-output table th { white-space: normal; max-width: 32em; }
+.jp-RenderedMarkdown p em:only-child { display: block; }
+</style>
+{%- endblock extra_css -%}
 """
+# Cells tagged so are for the student (how to build the report), not for its reader.
+REMOVE_TAG = "remove-cell"
 PDF_BUDGET_MS = 20000  # virtual time for MathJax to typeset before printing; costs no real time
 
 
@@ -68,10 +87,12 @@ def to_html(nb, out_dir, stem):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     entry = install_mathjax(out_dir / "mathjax")
+    from nbconvert.preprocessors import TagRemovePreprocessor
     exporter = HTMLExporter(exclude_input=True, exclude_input_prompt=True, exclude_output_prompt=True,
                             extra_loaders=[jinja2.DictLoader({"report.html.j2": TEMPLATE})],
                             template_file="report.html.j2",
                             mathjax_url=entry.relative_to(out_dir).as_posix())
+    exporter.register_preprocessor(TagRemovePreprocessor(remove_cell_tags={REMOVE_TAG}, enabled=True), enabled=True)
     body, _ = exporter.from_notebook_node(nb, resources={"metadata": {"name": stem}})
     target = out_dir / f"{stem}.html"
     target.write_text(body, encoding="utf-8")
