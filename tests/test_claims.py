@@ -16,8 +16,8 @@ The rounding. A claim written with s significant figures matches a number y when
 significant figures equals the claim's size (signs are not compared: prose quotes sizes, tables
 quote signed values). "about 400 km" thus matches a printed 397; "19.3 h" does not match 19.2.
 
-The allow-list (numbers no cell can compute), kept short: years (1900-2099) and the
-{ALLOWED} below, each with its reason.
+The allow-list (numbers no cell can compute), kept short: years (four-digit integers 1900-2099
+without a unit, in citations) and the two entries of ALLOWED below, each with its reason.
 """
 import math
 import re
@@ -37,13 +37,14 @@ LESSONS = sorted(p for p in NOTEBOOKS.glob("*.ipynb") if not p.name.startswith("
 
 # (notebook stem or "*", claim as written): facts of the world outside the model, with their reason.
 ALLOWED = {
-    ("*", "688 px"): "the website's column width (a layout fact)",
+    ("m1_full_scale_trial", "359°"): "an example of unwrapping a heading (359° -> 361°), not a result",
+    ("m1_full_scale_trial", "361°"): "the same example",
 }
 
 UNIT = (r"(?:°/s|°|%|m/s|m²/s|kg/m³|kN|MN|km|mm|kg|min|deg/s|deg|s⁻¹|1/s|m|s|kn|L|N|h|g|t|px)"
         r"(?![A-Za-z²³])")
 NUMBER = re.compile(
-    r"(?<![\w.§\\^{/-])"                     # not part of a name (A3.59, §10, x_1) or a LaTeX command
+    r"(?<![\w.§\\^{/])"                     # not part of a name (A3.59, §10, x_1) or a LaTeX command
     r"(?P<sign>[-−+])?"
     r"(?P<num>\d{1,3}(?:[ ,]\d{3})+(?![\d])|\d+(?:\.\d+)?|\.\d+)"
     r"(?P<exp>(?:\s*(?:\\times|×|x)\s*10\^\{?[-−]?\d+\}?)|(?:e[-−+]?\d+))?"
