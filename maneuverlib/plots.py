@@ -94,10 +94,12 @@ def circle_marks(result, ax, steady=True):
                 xytext=tuple(36 * away), textcoords="offset points", color="C2", va="center",
                 ha="left" if away[0] >= 0 else "right", fontsize=10)
     ax.annotate("", xy=p90, xytext=foot90, arrowprops=dict(arrowstyle="<->", color="C1"))
-    # Beyond the 90 deg point, seen along the approach heading, the track has not been: the label goes there.
-    ax.annotate(f"transfer\n{m['transfer_m']:.0f} m", (foot90 + p90) / 2, xytext=tuple(14 * along),
-                textcoords="offset points", color="C1", ha="center",
-                va="bottom" if along[1] >= 0 else "top", fontsize=10)
+    # At 90 deg the ship is as far along the approach heading as it gets: beyond p90 the track never goes.
+    ax.annotate(f"transfer\n{m['transfer_m']:.0f} m", p90, xytext=tuple(22 * along),
+                textcoords="offset points", color="C1",
+                ha="center" if abs(along[0]) < 0.5 else ("left" if along[0] > 0 else "right"),
+                va="center" if abs(along[1]) < 0.5 else ("bottom" if along[1] > 0 else "top"), fontsize=10,
+                annotation_clip=False, clip_on=False)
     ax.annotate("", xy=p180, xytext=foot180, arrowprops=dict(arrowstyle="<->", color="C3"))
     ax.text(*((foot180 + p180) / 2), f"tactical diameter\n{m['tactical_diameter_m']:.0f} m",
             color="C3", ha="center", va="top", fontsize=10)
@@ -194,9 +196,10 @@ def record_zigzag(evaluation, fit=None, fig=None):
         level = math.copysign(check, value)
         top.vlines(extreme.t_s, level, value, color="C3", lw=3, alpha=0.7,
                    label="overshoot" if k == 1 else None)
-        top.annotate(f"{m['overshoots_deg'][k - 1]:.1f}°", (extreme.t_s, value), textcoords="offset points",
-                     xytext=(0, -6 if value < 0 else 6), ha="center", va="top" if value < 0 else "bottom",
-                     fontsize=9, color="C3")
+        # In the band that the margins keep free of data, above (port) or below (starboard) the extreme.
+        top.text(extreme.t_s, 0.02 if value < 0 else 0.98, f"{m['overshoots_deg'][k - 1]:.1f}°",
+                 transform=top.get_xaxis_transform(), ha="center", va="bottom" if value < 0 else "top",
+                 fontsize=9, color="C3")
     bottom.plot(t, d["raw_rudder_deg"], ".", ms=2, color="0.6", label="rudder angle, recorded")
     bottom.plot(t, d["rudder_deg"], color="C1", label="rudder angle (+ = port), smoothed")
     for ax in (top, bottom):
@@ -207,6 +210,7 @@ def record_zigzag(evaluation, fit=None, fig=None):
         ax.set_ylabel("angle to port [deg]")
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
+    top.margins(y=0.25)
     bottom.set_xlabel("time t [s]")
     top.set_title(f"Zig-zag {check:g}/{check:g}, first rudder to {evaluation.turn_side}, "
                   f"execute at {m['execute_s']:.1f} s")

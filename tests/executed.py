@@ -16,6 +16,7 @@ from pathlib import Path
 @cache
 def _executed(resolved: str):
     from figure_audit import prelude
+
     from maneuverlib.course.run import execute
     with tempfile.TemporaryDirectory() as tmp:
         findings = Path(tmp) / "figure_audit.json"

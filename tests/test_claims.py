@@ -28,7 +28,6 @@ from pathlib import Path
 
 import nbformat
 import pytest
-
 from executed import executed_notebook
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -106,13 +105,7 @@ def claims(markdown):
 
 def _numbers_in(text):
     """Return the numbers in a text, as floats."""
-    out = []
-    for m in OUT_NUMBER.finditer(text):
-        try:
-            out.append(float(m.group().replace(",", "").replace("−", "-")))
-        except ValueError:
-            pass
-    return out
+    return [float(m.group().replace(",", "").replace("−", "-")) for m in OUT_NUMBER.finditer(text)]
 
 
 def output_numbers(nb):
@@ -134,11 +127,9 @@ def _code_literals(source):
     values = []
     try:
         for tok in tokenize.generate_tokens(StringIO(source).readline):
-            if tok.type == tokenize.NUMBER:
-                try:
-                    values.append(float(tok.string.replace("_", "")))
-                except ValueError:
-                    pass
+            if tok.type == tokenize.NUMBER and not tok.string.lower().endswith("j"):
+                values.append(float(int(tok.string.replace("_", ""), 0) if tok.string[:2].lower() in ("0x", "0o", "0b")
+                                    else tok.string.replace("_", "")))
     except (tokenize.TokenError, IndentationError, SyntaxError):
         values.extend(_numbers_in(source))
     return values

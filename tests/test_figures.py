@@ -4,7 +4,6 @@ from pathlib import Path
 
 import nbformat
 import pytest
-
 from executed import executed_notebook
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -725,7 +725,7 @@ def overshoots(student):
 
 
 def first_overshoot_stable_ship(value_deg):
-    """Check the first 10/10 overshoot (deg) of the VLCC with Nv scaled by 0.3 (C > 0: course-stable) (Exercise 7, things to try)."""
+    """Check the first 10/10 overshoot (deg) of the VLCC with Nv x 0.3, a course-stable ship (Exercise 7)."""
     ship = ship_or_default(None)
     stable = zigzag_test(modified(ship, scale={"Nv": 0.3}), reversals=2).metrics["overshoots_deg"]
     default = zigzag_test(ship, reversals=2).metrics["overshoots_deg"]
