@@ -55,6 +55,21 @@ def test_report_pdf_has_pages(built):
     assert len(re.findall(rb"/Type\s*/Page[^s]", data)) >= 2
 
 
+def test_report_pdf_is_a4_with_page_numbers_and_captions(built, html):
+    require_browser()
+    boxes = re.findall(rb"/MediaBox\s*\[\s*0 0 ([\d.]+) ([\d.]+)\s*\]", built.pdf.read_bytes())
+    assert boxes and all(abs(float(w) - 595.28) < 1 and abs(float(h) - 841.89) < 1 for w, h in boxes)  # A4 in pt
+    assert "size: A4" in html and "counter(page)" in html
+    assert "Figure 1." in html and "Table 1." in html and "Table 3." in html
+
+
+def test_report_has_no_tooling_note_and_says_which_side(html):
+    assert "make report" not in html and "Course map" not in html
+    assert "turning: advance, starboard" in html and "turning: advance, port" in html
+    assert "followed only until u -&gt; 0 (the model&#x27;s limit)" in html or "the model's limit)" in html
+    assert "<th>Criterion (side)</th>" in html or ">Criterion (side)<" in html   # row labels in the one header row
+
+
 def test_out_that_is_a_file_fails_before_the_notebook_runs(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(report, "execute", lambda *a, **k: pytest.fail("the notebook ran"))
     existing = tmp_path / "report.html"

@@ -235,7 +235,7 @@ def test_nbgrader_metadata_is_derived_from_the_markers():
     assert not any("explorers" in c.source for c in nb.cells)          # no widgets in a graded notebook
 
 
-def test_answer_cells_of_the_key_are_dropped_from_the_edition_and_graded_by_hand_in_nbgrader():
+def test_answer_cells_of_the_key_are_dropped_from_the_edition_and_the_nbgrader_source():
     nb = nbformat.v4.new_notebook()
     question = nbformat.v4.new_markdown_cell("**Why does it turn?** Think of the single screw.")
     answer = nbformat.v4.new_markdown_cell("Because the single screw pushes the stern sideways.")
@@ -246,5 +246,5 @@ def test_answer_cells_of_the_key_are_dropped_from_the_edition_and_graded_by_hand
     texts = [c.source for c in edition.cells]
     assert regions == 1 and question.source in texts and answer.source not in texts
     graded, _ = nbgrader_notebook(nb, "demo")
-    marked = [c for c in graded.cells if c.source == answer.source]
-    assert marked and marked[0].metadata["nbgrader"]["solution"] is True
+    assert question.source in [c.source for c in graded.cells]
+    assert answer.source not in [c.source for c in graded.cells]

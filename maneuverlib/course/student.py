@@ -27,7 +27,7 @@ END = "### END SOLUTION"
 HINT = re.compile(r"^\s*# HINT:")
 MARKER_FILE = ".student-edition"
 # A markdown cell tagged so is an answer of the key (to a "why" or "reflect" question): the lesson asks,
-# the key answers. The edition drops it; nbgrader gets it as a written-answer cell.
+# the key answers. The edition and the nbgrader source drop it.
 ANSWER_TAG = "solution"
 CHECK = re.compile(r"\bselfcheck\.\w+\(")
 EXPLORER = "maneuverlib.teach.explorers"
@@ -224,11 +224,9 @@ def nbgrader_notebook(nb, stem, points=1):
             if cells and cells[-1].cell_type == "markdown" and "Explore" in cells[-1].source:
                 cells.pop()
             continue
-        cell = nbformat.from_dict(cell)
         if is_answer_cell(cell):
-            answers += 1
-            cell.metadata["nbgrader"] = _nbgrader(solution=True, grade=False, locked=False,
-                                                  grade_id=f"{stem}-answer-{answers}")
+            continue  # the key's written answers stay with the instructor, as in the edition
+        cell = nbformat.from_dict(cell)
         if cell.cell_type == "code":
             cell.outputs, cell.execution_count = [], None
             if BEGIN in cell.source:
