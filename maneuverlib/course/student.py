@@ -215,7 +215,8 @@ def nbgrader_notebook(nb, stem, points=1):
 
     Cells with a solution region become answer cells (solution, unlocked); cells that run a
     self-check become autograded test cells (grade, locked, ``points`` each); every other cell is
-    left alone. The explorer cells (widgets) and the markdown heading just before them are dropped.
+    left alone. The explorer cells (widgets) and the markdown heading just before them are dropped, and
+    so are the key's answer cells (markdown tagged ANSWER_TAG).
     """
     nb = nbformat.from_dict(nb)
     cells, total, answers, checks = [], 0, 0, 0
