@@ -16,6 +16,7 @@ from maneuverlib.course.student import (
     END,
     MARKER_FILE,
     build_student_edition,
+    is_answer_cell,
     nbgrader_notebook,
     strip_solutions,
     student_notebook,
@@ -94,8 +95,9 @@ def test_student_edition_holds_no_solution_line(edition, path):
     assert student.cells[0].source == EDITION_NOTE          # it says that maneuverlib holds the solutions
     assert "reference solutions" in EDITION_NOTE
     body = [c for c in student.cells[1:] if "from maneuverlib.teach import selfcheck  # noqa" not in c.source]
-    assert len(body) == len(solution.cells)
-    for a, b in zip(body, solution.cells):                   # everything outside the regions is unchanged
+    kept = [c for c in solution.cells if not is_answer_cell(c)]   # the key's answer cells are left out
+    assert len(body) == len(kept)
+    for a, b in zip(body, kept):                             # everything outside the regions is unchanged
         if BEGIN not in b.source:
             assert a.source == b.source
 
