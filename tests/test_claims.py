@@ -9,15 +9,17 @@ Numbers glued to a letter, a dot or § (A3.59, MSC.137, §10) are names, not cla
 
 Where a claim may come from. (1) The notebook's executed outputs: text, tables, printed lines.
 (2) Its inputs: the number literals of its code cells, the values of the data files (`data/*.toml`)
-and the number literals of the library (`maneuverlib/`), each also after a change of unit prefix
-(x 1e3, 1e-3, 1e6, 1e-6), x 100 (a fraction as a percentage) and / 3600 (seconds as hours).
+and, for a claim written with a unit or a constant of a displayed equation, the number literals of
+the library (`maneuverlib/`, its constants and formulas). A claim with a unit may also be any of these
+after a change of unit prefix (x 1e3, 1e-3, 1e6, 1e-6), x 100 (a fraction as a percentage) or / 3600
+(seconds as hours); a bare number may not (10^-9 does not match an input 1e-12).
 
 The rounding. A claim written with s significant figures matches a number y when |y| rounded to s
 significant figures equals the claim's size (signs are not compared: prose quotes sizes, tables
 quote signed values). "about 400 km" thus matches a printed 397; "19.3 h" does not match 19.2.
 
 The allow-list (numbers no cell can compute), kept short: years (four-digit integers 1900-2099
-without a unit, in citations) and the two entries of ALLOWED below, each with its reason.
+without a unit, in citations) and the three entries of ALLOWED below, each with its reason.
 """
 import math
 import re
@@ -38,6 +40,7 @@ LESSONS = sorted(p for p in NOTEBOOKS.glob("*.ipynb") if not p.name.startswith("
 ALLOWED = {
     ("m1_full_scale_trial", "359°"): "an example of unwrapping a heading (359° -> 361°), not a result",
     ("m1_full_scale_trial", "361°"): "the same example",
+    ("01_free_fall", "10^6"): "the range of validity Morrison publishes for his correlation",
 }
 
 UNIT = (r"(?:°/s|°|%|m/s|m²/s|kg/m³|kN|MN|km|mm|kg|min|deg/s|deg|s⁻¹|1/s|m|s|kn|L|N|h|g|t|px)"
@@ -136,14 +139,17 @@ def _code_literals(source):
 
 
 @cache
+def data_inputs():
+    """Return the numbers of the data files (the ship, the balls, the records' headers)."""
+    return tuple(v for path in sorted((ROOT / "data").rglob("*.toml"))
+                 for v in _numbers_in(path.read_text(encoding="utf-8")))
+
+
+@cache
 def library_inputs():
-    """Return the numbers of the data files and the library's literals, with the unit changes."""
-    values = []
-    for path in sorted((ROOT / "data").rglob("*.toml")):
-        values.extend(_numbers_in(path.read_text(encoding="utf-8")))
-    for path in sorted((ROOT / "maneuverlib").rglob("*.py")):
-        values.extend(_code_literals(path.read_text(encoding="utf-8")))
-    return tuple(values)
+    """Return the number literals of the library's modules (its constants and formulas)."""
+    return tuple(v for path in sorted((ROOT / "maneuverlib").rglob("*.py"))
+                 for v in _code_literals(path.read_text(encoding="utf-8")))
 
 
 def scaled(values):
@@ -152,19 +158,30 @@ def scaled(values):
 
 
 def unsupported_claims(source_nb, executed_nb, name):
-    """Return the claims of a notebook's prose found neither in its outputs nor among its inputs."""
+    """Return the claims of a notebook's prose found neither in its outputs nor among its inputs.
+
+    A claim without a unit in the text may come from the notebook's code and the data files; one with
+    a unit, or a constant of a displayed equation ($$...$$), also from the library's literals.
+    """
     outputs = output_numbers(executed_nb)
-    code = [v for c in source_nb.cells if c.cell_type == "code" for v in _code_literals(c.source)]
-    inputs = scaled(code + list(library_inputs()))
+    own = [v for c in source_nb.cells if c.cell_type == "code" for v in _code_literals(c.source)]
+    own += list(data_inputs())
+    wide = own + list(library_inputs())
     bad = []
     for cell in source_nb.cells:
         if cell.cell_type != "markdown":
             continue
-        for written, value, figures in claims(cell.source):
+        display = " ".join(re.findall(r"\$\$.*?\$\$", cell.source, flags=re.S))
+        text = re.sub(r"\$\$.*?\$\$", " ", cell.source, flags=re.S)
+        found = [(c, True) for c in claims(display)] + [(c, False) for c in claims(text)]
+        for (written, value, figures), in_equation in found:
             if (name, written) in ALLOWED or ("*", written) in ALLOWED:
                 continue
             if any(rounds_to(v, value, figures) for v in outputs):
                 continue
+            # A change of unit only where a unit is written: 10^-9 does not match an input 1e-12.
+            with_unit = bool(re.search(UNIT + r"$", written))
+            inputs = scaled(wide) if with_unit else (wide if in_equation else own)
             if any(rounds_to(v, value, figures) for v in inputs):
                 continue
             bad.append(written)
@@ -187,11 +204,13 @@ def _fake_notebook(prose, code):
 
 def test_a_number_the_notebook_does_not_print_is_caught(tmp_path):
     path = tmp_path / "fake.ipynb"
-    nbformat.write(_fake_notebook("The ball lands after 1.77 s and hits at 8.38 m/s, about 19.3 h later.",
-                                  "print(f'fall time {1.7689:.2f} s, speed {8.377:.3f} m/s, {69100 / 3600:.1f} h')"),
+    nbformat.write(_fake_notebook("The ball lands after 1.77 s and hits at 8.38 m/s, about 19.3 h later; "
+                                  "the closed form agrees to $10^{-9}$.",
+                                  "print(f'fall time {1.7689:.2f} s, speed {8.377:.3f} m/s, {69100 / 3600:.1f} h')\n"
+                                  "rtol, atol = 1e-10, 1e-12"),
                    path)
     executed = executed_notebook(path)
-    assert unsupported_claims(nbformat.read(path, as_version=4), executed, "fake") == ["19.3 h"]
+    assert unsupported_claims(nbformat.read(path, as_version=4), executed, "fake") == ["19.3 h", "10^{-9}"]
 
 
 @pytest.mark.parametrize("text, expected", [
