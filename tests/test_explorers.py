@@ -2,21 +2,25 @@
 errors replace the plot, the plot keeps its size, and reset / keep / presets do what they say."""
 import math
 
+import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from helpers import png_size
 from matplotlib.lines import Line2D
+from matplotlib.text import Text
 
 from maneuverlib import circle_test, neutral_rudder, straight_run, zigzag_test
 from maneuverlib.abs_model import prepare
 from maneuverlib.maneuvers import initial_state
 from maneuverlib.rudder import SteeringGear
+from maneuverlib.ship import default_ship
 from maneuverlib.simulate import Phase, Trajectory, run_phase
 from maneuverlib.teach import explorers as widgets
 from maneuverlib.units import knots_to_m_s
 
 ALL = [widgets.RunExplorer, widgets.CircleExplorer, widgets.ZigzagExplorer, widgets.VariantExplorer]
+DASHBOARD = [*ALL, widgets.StabilityExplorer]
 
 
 def slider_values(slider, sample=20, coarse=40):
@@ -169,7 +173,7 @@ def test_plot_keeps_its_size_when_verdict_lines_come_and_go(explorers):
     explorer.set_values(heading_deg=15.0)
     sizes.add(png_size(explorer.image.value))
     assert sizes == {explorer.size_px}
-    assert explorer.image.layout.height == f"{explorer.size_px[1]}px"
+    assert f"aspect-ratio: {explorer.size_px[0]} / {explorer.size_px[1]}" in explorer.style.value
 
 
 def test_zigzag_first_rudder_must_be_a_side():
@@ -188,7 +192,7 @@ def test_run_explorer_neutral_rudder_preset_and_library_numbers(explorers):
 
 
 def test_run_explorer_execute_time_continues_the_straight_run():
-    ship = widgets.ship_or_default(None)
+    ship = default_ship()
     result = straight_run(ship, rudder_deg=10.0, duration_s=800.0, execute_s=100.0, rate_deg_s=2.0)
     model, u_c, gear = prepare(ship), knots_to_m_s(15.0), SteeringGear(2.0)
     trajectory = Trajectory()
@@ -234,7 +238,7 @@ def test_changes_inside_a_running_event_loop_are_merged_into_one_update():
     assert "30° to port" in explorer.metrics.value
 
 
-def test_dashboard_notebook_is_committed_clean_and_builds_the_four_explorers():
+def test_dashboard_notebook_is_committed_clean_and_builds_the_five_explorers():
     from pathlib import Path
 
     import nbformat
@@ -242,12 +246,12 @@ def test_dashboard_notebook_is_committed_clean_and_builds_the_four_explorers():
     code = [cell for cell in nb.cells if cell.cell_type == "code"]
     assert all(cell.outputs == [] and cell.execution_count is None for cell in code)
     source = "\n".join(cell.source for cell in code)
-    assert all(f"{cls.__name__}(present=True)" in source for cls in ALL)
+    assert all(f"{cls.__name__}(present=True)" in source for cls in DASHBOARD)
 
 
 def test_offline_voila_template_drops_the_cdn_links(tmp_path):
     pytest.importorskip("voila")
-    from maneuverlib.teach import demo
+    from maneuverlib.course import demo
     share = demo.write_offline_template(tmp_path)
     page = (share / "voila" / "templates" / demo.TEMPLATE / "index.html.j2").read_text()
     assert "cdn.jsdelivr" not in page and "fontawesome" not in page
@@ -255,3 +259,63 @@ def test_offline_voila_template_drops_the_cdn_links(tmp_path):
     argv, env = demo.voila_command("demo/dashboard.ipynb", 8866, tmp_path)
     assert "--Voila.ip=127.0.0.1" in argv and f"--template={demo.TEMPLATE}" in argv
     assert env["JUPYTER_PATH"].startswith(str(share))
+    # Warm (a pool of pre-heated kernels), clean (idle kernels culled), quiet (encrypted channels).
+    assert "--preheat_kernel=True" in argv and f"--pool_size={demo.POOL_SIZE}" in argv
+    assert f"--MappingKernelManager.cull_idle_timeout={demo.CULL_IDLE_S}" in argv
+    assert "--KernelManager.transport_encryption=auto" in argv
+
+
+def test_presentation_toggle_switches_type_sizes_and_keeps_the_numbers():
+    explorer = widgets.CircleExplorer()
+    before = explorer.metrics.value
+    assert not explorer.present and "present" not in explorer.widget._dom_classes
+    explorer.projector.value = True   # the toggle on the explorer
+    assert explorer.present and "present" in explorer.widget._dom_classes
+    assert explorer.rc["font.size"] == 12.5 and explorer.figure.axes
+    assert "font-size: 17px" in explorer.style.value and "font-size: 16px" in explorer.style.value
+    assert explorer.metrics.value == before and png_size(explorer.image.value) == explorer.size_px
+    explorer.set_present(False)
+    assert not explorer.projector.value and "present" not in explorer.widget._dom_classes
+
+
+def _collisions(explorer):
+    """Return the tick labels that touch a neighbour and the texts that reach outside the figure."""
+    explorer._background = None   # a full draw: the ticks of the current limits
+    with matplotlib.rc_context(explorer.rc):
+        explorer._render()
+    renderer = explorer.canvas.get_renderer()
+    found, hidden = [], set()
+    for ax in explorer.figure.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            def in_view(t, ax=ax, axis=axis):
+                x, y = t.get_position()
+                low, high = sorted(ax.get_xlim() if axis is ax.xaxis else ax.get_ylim())
+                return low <= (x if axis is ax.xaxis else y) <= high
+            labels = [t for t in axis.get_ticklabels() if t.get_visible() and t.get_text()]
+            hidden.update(id(t) for t in labels if not in_view(t))   # not drawn
+            boxes = [(t.get_window_extent(renderer), t.get_text()) for t in labels if in_view(t)]
+            boxes.sort(key=lambda b: (b[0].x0, b[0].y0))
+            for (a, ta), (b, tb) in zip(boxes, boxes[1:]):
+                if a.padded(2).overlaps(b):
+                    found.append(f"tick labels {ta!r} and {tb!r} collide")
+    figure_box = explorer.figure.bbox
+    for text in explorer.figure.findobj(Text):
+        if text.get_visible() and text.get_text().strip() and id(text) not in hidden:
+            box = text.get_window_extent(renderer)
+            if box.x0 < figure_box.x0 - 1 or box.x1 > figure_box.x1 + 1 or box.y0 < -1 or box.y1 > figure_box.y1 + 1:
+                found.append(f"text {text.get_text()!r} reaches outside the figure")
+    return found
+
+
+@pytest.mark.slow   # a full draw per setting: about 2 s per explorer
+@pytest.mark.parametrize("cls", DASHBOARD)
+def test_no_tick_labels_collide_and_no_text_is_cut_in_presentation_mode(cls):
+    explorer = cls(present=True)
+    found = []
+    for key, control in explorer.controls.items():
+        values = slider_values(control, sample=5, coarse=5) if hasattr(control, "step") else [not control.value] \
+            if isinstance(control.value, bool) else []
+        for value in values:
+            explorer.set_values(**dict(explorer.defaults, **{key: value}))
+            found += [f"{key} = {value}: {problem}" for problem in _collisions(explorer)]
+    assert not found, "\n".join(found[:8])
