@@ -3,6 +3,7 @@ import argparse
 import json
 import math
 import sys
+from pathlib import Path
 
 import pandas as pd
 
@@ -39,6 +40,18 @@ def _number(low, high, unit=""):
         except validate.InputError as error:
             raise argparse.ArgumentTypeError(str(error).removeprefix("value ")) from None
     parse.__name__ = "number"
+    return parse
+
+
+def _size(high, unit, side_note):
+    """Return an argparse type: text -> float with 0 < value <= high (a size; the side is another option)."""
+    def parse(text):
+        value = _finite_float(text)
+        if not 0 < value <= high:
+            raise argparse.ArgumentTypeError(f"must be more than 0 and at most {high:g} {unit} ({side_note}), "
+                                             f"got {value!r}")
+        return value
+    parse.__name__ = "size"
     return parse
 
 
@@ -115,8 +128,10 @@ def cmd_circle(args):
 def cmd_zigzag(args):
     from .maneuvers import zigzag_test
     result = zigzag_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
-                         heading_deg=args.heading_deg, rate_deg_s=_rate(args), environment=_environment(args))
-    _print(result.metrics, args.json, f"Zig-zag {args.rudder_deg:g}/{args.heading_deg:g} (Exercise 7)")
+                         heading_deg=args.heading_deg, rate_deg_s=_rate(args), first_rudder=args.first_rudder,
+                         environment=_environment(args))
+    _print({**result.metrics, "first_rudder": args.first_rudder}, args.json,
+           f"Zig-zag {args.rudder_deg:g}/{args.heading_deg:g}, first rudder to {args.first_rudder} (Exercise 7)")
 
 
 def cmd_autopilot(args):
@@ -154,6 +169,18 @@ def _json_safe(values):
     return {key: clean(value) for key, value in values.items()}
 
 
+def _not_steady(args, result, what):
+    """Print a one-line warning and return exit code 1 if a stability trial had points that never
+    became steady within its time limit (their numbers are not steady turns); else return 0."""
+    count, total = result.metrics["unsteady_points"], len(result.points)
+    if not count:
+        return 0
+    hold = result.settings["max_hold_s"]
+    print(f"{args.prog_name} {args.command}: warning: {count} of {total} {what} did not become steady within "
+          f"max_hold_s = {hold:.0f} s; their values are not steady turns", file=sys.stderr)
+    return 1
+
+
 def cmd_spiral(args):
     from .stability_trials import DEFAULT_SPIRAL_STEPS_DEG, spiral_test
     steps = args.rudder_steps_deg or DEFAULT_SPIRAL_STEPS_DEG
@@ -163,19 +190,22 @@ def cmd_spiral(args):
         _print(_json_safe(values), True, "")
     else:
         _print({k: v for k, v in values.items() if k != "leg"}, False, "Direct (Dieudonne) spiral")
+    return _not_steady(args, result, "rudder steps")
 
 
 def cmd_reverse_spiral(args):
-    from .stability_trials import DEFAULT_REVERSE_RATES_DEG_S, reverse_spiral_test
-    rates = args.yaw_rates_deg_s or DEFAULT_REVERSE_RATES_DEG_S
-    result = reverse_spiral_test(_ship(args), speed_kn=args.speed_kn, yaw_rates_deg_s=rates, rate_deg_s=_rate(args))
+    from .stability_trials import reverse_spiral_test
+    result = reverse_spiral_test(_ship(args), speed_kn=args.speed_kn, yaw_rates_deg_s=args.yaw_rates_deg_s,
+                                 rate_deg_s=_rate(args))
     _print(_json_safe(result.metrics), args.json, "Reverse (Bech) spiral: mean rudder at each yaw rate")
+    return _not_steady(args, result, "yaw-rate targets")
 
 
 def cmd_pullout(args):
     from .stability_trials import pullout_test
     result = pullout_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg, rate_deg_s=_rate(args))
     _print(_json_safe(result.metrics), args.json, f"Pull-out from +-{abs(args.rudder_deg):g} deg turns")
+    return _not_steady(args, result, "sides")
 
 
 def cmd_criteria(args):
@@ -190,15 +220,26 @@ def cmd_criteria(args):
 
 
 def cmd_student(args):
+    from .course.nbcourse import resolve_notebooks
     from .course.student import build_nbgrader_source, build_student_edition
     if args.nbgrader:
-        written = build_nbgrader_source(args.out, names=args.notebooks or None, force=args.force)
+        names = resolve_notebooks(args.notebooks) if args.notebooks else None   # paths, names or numbers
+        written = build_nbgrader_source(args.out, names=names, force=args.force)
     elif args.notebooks:
         raise ValueError("naming notebooks needs --nbgrader (the student edition holds every notebook with exercises)")
     else:
-        written = build_student_edition(args.out, force=args.force)
+        written = build_student_edition(args.out, force=args.force, wheel=not args.no_wheel)
     for path in written:
         print(path)
+
+
+def cmd_course(args):
+    from .course.nbcourse import setup_course
+    config = setup_course(args.out, args.assignment, args.notebooks, students_csv=args.students,
+                          exchange_dir=args.exchange, force=args.force)
+    print(config)
+    print(f"next: cd {config.parent} && nbgrader generate_assignment {args.assignment} && "
+          f"nbgrader release_assignment {args.assignment}   (docs/instructor.md)")
 
 
 def cmd_report(args):
@@ -208,11 +249,18 @@ def cmd_report(args):
     print(files.pdf if files.pdf else "no PDF: no Chromium found (Debian: apt-get install chromium)")
 
 
+def _record_path(text):
+    """Return the record's path: a file, or else the name of a sample record shipped with the library."""
+    from .datafiles import data_path
+    sample = data_path("trials", text)
+    return sample if not Path(text).exists() and Path(text).name == text and sample.is_file() else text
+
+
 def cmd_evaluate(args):
-    from . import plots, records
+    from . import records
     from .criteria import judge
-    evaluation = records.evaluate(args.record, args.trial, angle_deg=args.angle_deg, execute_s=args.execute_s,
-                                  length_m=args.length_m)
+    evaluation = records.evaluate(_record_path(args.record), args.trial, angle_deg=args.angle_deg,
+                                  execute_s=args.execute_s, length_m=args.length_m)
     m = evaluation.metrics
     values = {**m, "turn_side": evaluation.turn_side, "execute_found_by": evaluation.execute.how,
               "smoothing_window_s": evaluation.record.smooth_s}
@@ -226,22 +274,51 @@ def cmd_evaluate(args):
             found = judge(L, speed, circle=m if args.trial == "circle" else None, zigzag_10=m if ten else None)
             values["imo"] = [{"criterion": c.name, "value": c.value, "limit": c.limit, "unit": c.unit,
                               "result": "pass" if c.passed else "FAIL"} for c in found]
-    if args.plot:
-        import matplotlib.pyplot as plt
-        figure = (plots.record_circle(evaluation).figure if args.trial == "circle"
-                  else plots.record_zigzag(evaluation, fit=records.fit_nomoto(evaluation.record,
-                                                                                 execute_s=m["execute_s"])))
-        figure.savefig(args.plot, dpi=120, bbox_inches="tight")
-        plt.close(figure)
+    # The metrics are printed before the figure is drawn: a plot path that cannot be written loses nothing.
     if args.json:
         clean = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in values.items()}
         print(json.dumps(clean, indent=2))
-        return
-    imo = values.pop("imo", [])
-    _print({k: v for k, v in values.items() if not isinstance(v, str) or k == "turn_side"}, False,
-           f"{args.trial} record {args.record} (execute: {evaluation.execute.how})")
-    for c in imo:
-        print(f"  IMO {c['criterion']}: {c['value']:.3g} {c['unit']} (limit {c['limit']:.3g}) {c['result']}")
+    else:
+        imo = values.pop("imo", [])
+        _print({k: v for k, v in values.items() if not isinstance(v, str) or k == "turn_side"}, False,
+               f"{args.trial} record {args.record} (execute: {evaluation.execute.how})")
+        for note in evaluation.notes:
+            print(f"  note: {note}")
+        for c in imo:
+            print(f"  IMO {c['criterion']}: {c['value']:.3g} {c['unit']} (limit {c['limit']:.3g}) {c['result']}")
+    if args.plot:
+        sys.stdout.flush()
+        _save_record_plot(evaluation, args.plot)
+
+
+def _plot_path(text):
+    """Return the path a figure may be written to, or raise InputError naming --plot and the reason."""
+    path = Path(text)
+    if path.is_dir():
+        raise validate.InputError(f"--plot {text}: is a folder; give a file name such as {path / 'record.png'}")
+    folder = path.parent
+    if not folder.is_dir():
+        raise validate.InputError(f"--plot {text}: the folder {folder} does not exist (the metrics above are "
+                                  "complete; only the figure was not written)")
+    if path.suffix.lower().lstrip(".") not in ("png", "pdf", "svg", "jpg", "jpeg"):
+        raise validate.InputError(f"--plot {text}: the file name must end in .png, .pdf, .svg or .jpg")
+    return path
+
+
+def _save_record_plot(evaluation, text):
+    """Write the diagnostic figure of a record evaluation to the file text, or raise InputError."""
+    from . import plots, records
+    path = _plot_path(text)
+    import matplotlib.pyplot as plt
+    figure = (plots.record_circle(evaluation).figure if evaluation.kind == "circle"
+              else plots.record_zigzag(evaluation, fit=records.fit_nomoto(
+                  evaluation.record, execute_s=evaluation.metrics["execute_s"])))
+    try:
+        figure.savefig(path, dpi=120, bbox_inches="tight")
+    except OSError as error:
+        raise validate.InputError(f"--plot {text}: cannot be written ({error.strerror or error})") from None
+    finally:
+        plt.close(figure)
 
 
 def build_parser():
@@ -266,7 +343,8 @@ def build_parser():
     duration = _number(*validate.DURATION_RANGE_S, "s")
 
     def ship_file_option(p):
-        p.add_argument("--ship", metavar="FILE", type=_ship_file, help="ship data file (default: data/vlcc.toml)")
+        p.add_argument("--ship", metavar="FILE", type=_ship_file,
+                       help="ship data file (default: the course's VLCC, vlcc.toml packaged with the library)")
 
     def speed_option(p):
         p.add_argument("--speed-kn", type=_number(MIN_SPEED_KN, MAX_SPEED_KN, "kn"), default=15.0,
@@ -306,7 +384,13 @@ def build_parser():
                    help="duration in s (default: until the turn is steady, docs/model.md §9)")
     environment_options(p)
     p = add("zigzag", cmd_zigzag, "Exercise 7: zig-zag test")
-    ship_options(p, 10.0)
+    speed_option(p)
+    p.add_argument("--rudder-deg", type=_size(MAX_RUDDER_DEG, "deg", "the side is --first-rudder"), default=10.0,
+                   help=f"size of the rudder angle in deg, more than 0 up to {MAX_RUDDER_DEG:g} (the side is "
+                        "--first-rudder; a rudder smaller than the unstable ship's loop is refused with the reason)")
+    p.add_argument("--first-rudder", choices=("port", "starboard"), default="port",
+                   help="side of the first rudder and so of the first turn (default port)")
+    ship_file_option(p)
     p.add_argument("--heading-deg", type=_number(*validate.HEADING_RANGE_DEG, "deg"), default=10.0,
                    help="check heading in deg")
     rate_options(p)
@@ -334,19 +418,25 @@ def build_parser():
     speed_option(p)
     ship_file_option(p)
     p.add_argument("--yaw-rates-deg-s", type=_float_list, default=None, metavar="LIST",
-                   help="yaw rates to hold in deg/s, comma-separated (negative to port; default -0.28 ... 0.28)")
+                   help="yaw rates to hold in deg/s, comma-separated (negative to port; default -0.28 ... 0.28 "
+                        "at 15 kn, scaled with --speed-kn: the same turns in ship lengths)")
     rate_options(p)
     p = add("pullout", cmd_pullout, "Course stability: pull-out test to port and to starboard")
-    ship_options(p, 20.0)
+    speed_option(p)
+    p.add_argument("--rudder-deg", type=_size(MAX_RUDDER_DEG, "deg", "both sides are run"), default=20.0,
+                   help=f"size of the rudder angle of the turns before the return, in deg, more than 0 up to "
+                        f"{MAX_RUDDER_DEG:g} (both sides are run)")
+    ship_file_option(p)
     rate_options(p)
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
     ship_file_option(p)
     p = add("evaluate", cmd_evaluate, "Assignment M1: evaluate a measured (or synthetic) trial record")
-    p.add_argument("record", metavar="RECORD.csv", help="the trial record (see docs/model.md §12)")
+    p.add_argument("record", metavar="RECORD.csv", help="the trial record (columns: the course's model reference, "
+                   "§12), or the name of a sample shipped with the library, e.g. synthetic_zigzag_10_10.csv")
     p.add_argument("--trial", choices=("circle", "zigzag"), required=True, help="the maneuver in the record")
-    p.add_argument("--angle-deg", type=_number(-MAX_RUDDER_DEG, MAX_RUDDER_DEG, "deg"), default=None,
-                   help="commanded rudder angle in deg (zig-zag: rudder = check heading, e.g. 10 for 10/10); "
-                        "default: read from the record")
+    p.add_argument("--angle-deg", type=_size(MAX_RUDDER_DEG, "deg", "the side is read from the record"), default=None,
+                   help=f"size of the commanded rudder angle in deg, more than 0 up to {MAX_RUDDER_DEG:g} (zig-zag: "
+                        "rudder = check heading, e.g. 10 for 10/10); default: read from the record")
     p.add_argument("--length-m", type=_number(0.1, 1000.0, "m"), default=None,
                    help="ship (or model) length in m: lengths also in L, and the IMO verdict if speed_kn is recorded")
     p.add_argument("--execute-s", type=_number(0.0, 1e7, "s"), default=None,
@@ -356,11 +446,25 @@ def build_parser():
     p.add_argument("--out", default="build/student", help="output folder (default build/student); never "
                    "notebooks/ or a folder of notebooks it did not write")
     p.add_argument("--force", action="store_true", help="replace files of an earlier edition in --out")
+    p.add_argument("--no-wheel", action="store_true", help="leave the library's wheel out of the hand-out (for a "
+                   "hub or Binder, where the library is installed)")
     p.add_argument("--nbgrader", action="store_true", help="write nbgrader source notebooks (solutions kept, "
                    "cell metadata from the markers) into --out, e.g. course/source/ps1")
     p.add_argument("notebooks", nargs="*", help="with --nbgrader: the notebooks of the assignment (default: all "
                    "with exercises), e.g. 01_free_fall.ipynb 06_circle_test.ipynb")
     p.set_defaults(func=cmd_student)
+    p = sub.add_parser("course", help="set up an nbgrader course: nbgrader_config.py, source/ASSIGNMENT from the "
+                       "chosen notebooks, the students of a CSV (docs/instructor.md)")
+    p.add_argument("notebooks", nargs="+", help="the assignment's notebooks: names, stems, numbers or paths, e.g. "
+                   "01_free_fall 06 notebooks/07_zigzag_test.ipynb")
+    p.add_argument("--out", default="course", help="the course folder (default course/, ignored by git)")
+    p.add_argument("--assignment", required=True, help="the assignment's name, e.g. m1 or week1")
+    p.add_argument("--students", metavar="CSV", help="students to import: a CSV with a header id,first_name,"
+                   "last_name,email")
+    p.add_argument("--exchange", metavar="DIR", help="nbgrader's exchange folder (default OUT/exchange; on a "
+                   "hub, one folder every user can reach)")
+    p.add_argument("--force", action="store_true", help="replace the source notebooks of an earlier set-up")
+    p.set_defaults(func=cmd_course)
     p = sub.add_parser("report", help="run the M3 report notebook and export it to HTML and PDF without code")
     p.add_argument("--out", default="build/report", help="output folder (default build/report)")
     p.add_argument("--force", action="store_true", help="overwrite a report already in the folder")
@@ -372,10 +476,11 @@ def main(argv=None):
     """Run the command line; return the exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.prog_name = parser.prog
     try:
-        args.func(args)
+        code = args.func(args)
     except (ValueError, KeyError, FileNotFoundError) as error:  # ModelValidityError is a ValueError
         message = error.args[0] if error.args else str(error)
         print(f"{parser.prog} {args.command}: error: {message}", file=sys.stderr)
         return 2
-    return 0
+    return code or 0

@@ -121,7 +121,7 @@ def test_presentation_mode_uses_larger_type_and_keeps_the_plot_size():
     explorer = StabilityExplorer(SHIP, present=True)
     assert explorer.present and explorer.rc["font.size"] > StabilityExplorer(SHIP).rc["font.size"]
     assert png_size(explorer.image.value) == explorer.size_px
-    assert "present-True" in explorer.widget._dom_classes
+    assert "present" in explorer.widget._dom_classes and explorer.projector.value
 
 
 def test_an_update_takes_well_under_half_a_second_and_keeps_the_background():

@@ -81,3 +81,10 @@ def test_front_page_and_a_lesson_render_equations_and_figures_offline(site, serv
     assert "$" not in text
     # The absolute value inside a table cell's math: the row keeps its two cells and the math renders.
     assert cells == 2 and in_table == 1 and "$" not in row_text
+
+
+def test_every_page_carries_the_course_favicon(site):
+    for page in (site.front_page, site.html_dir / "notebooks" / f"{LESSON}.html"):
+        link = re.search(r'<link rel="icon" href="([^"]+)"', page.read_text(encoding="utf-8"))
+        assert link, f"{page.name} has no favicon link"
+        assert (page.parent / link.group(1)).resolve().is_file(), link.group(1)

@@ -16,8 +16,10 @@ from maneuverlib.course.student import (
     END,
     MARKER_FILE,
     build_student_edition,
+    is_answer_cell,
     nbgrader_notebook,
     strip_solutions,
+    student_notebook,
 )
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -69,11 +71,11 @@ def digest(folder):
 @pytest.fixture(scope="module")
 def edition(tmp_path_factory):
     out = tmp_path_factory.mktemp("student")
-    return {p.name: p for p in build_student_edition(out, ROOT / "notebooks")}
+    return {p.name: p for p in build_student_edition(out, ROOT / "notebooks", wheel=False)}
 
 
 def test_every_notebook_with_a_marker_is_in_the_edition(edition):
-    assert sorted(edition) == [p.name for p in MARKED]
+    assert sorted(edition) == sorted([p.name for p in MARKED] + ["00_course.ipynb"])   # and the course map
     assert {"m2_own_problem.ipynb", "m3_report.ipynb"} <= set(edition)   # the assignments' templates
     assert {p.name for p in ALL if p.name[:2].isdigit() and p.stem != "00_course"} <= set(edition)  # the map has none
 
@@ -90,11 +92,12 @@ def test_student_edition_holds_no_solution_line(edition, path):
     assert "YOUR CODE HERE" in text and "raise NotImplementedError" in text
     assert "Exercise: write" not in text
     assert all(c.get("outputs", []) == [] for c in student.cells if c.cell_type == "code")
-    assert student.cells[0].source == EDITION_NOTE          # it says that maneuverlib holds the solutions
+    assert student.cells[0].source.startswith(EDITION_NOTE)  # it says that maneuverlib holds the solutions
     assert "reference solutions" in EDITION_NOTE
     body = [c for c in student.cells[1:] if "selfcheck.install_cell_guard()" not in c.source]
-    assert len(body) == len(solution.cells)
-    for a, b in zip(body, solution.cells):                   # everything outside the regions is unchanged
+    kept = [c for c in solution.cells if not is_answer_cell(c)]   # the key's answer cells are left out
+    assert len(body) == len(kept)
+    for a, b in zip(body, kept):                             # everything outside the regions is unchanged
         if BEGIN not in b.source:
             assert a.source == b.source
 
@@ -112,7 +115,7 @@ def test_student_notebook_stops_at_its_first_exercise(edition, path):
     assert placeholder_messages(nb)[0] in shown.evalue
     ran = [k for k, c in enumerate(nb.cells) if c.cell_type == "code" and c.execution_count is not None]
     # A blank number stops its own cell; a blank function stops the next code cell, which calls it.
-    after = next(k for k, c in enumerate(nb.cells) if k > first and c.cell_type == "code")
+    after = next((k for k, c in enumerate(nb.cells) if k > first and c.cell_type == "code"), first)
     assert max(ran) in (first, after), f"stopped at cell {max(ran)}, first exercise is cell {first}"
 
 
@@ -191,21 +194,21 @@ def test_student_refuses_a_folder_of_notebooks_it_did_not_write(tmp_path, capsys
     (tmp_path / "my_work.ipynb").write_text("{}", encoding="utf-8")
     assert main(["student", "--out", str(tmp_path), "--force"]) == 2
     err = capsys.readouterr().err
-    assert "holds notebooks this command did not write (my_work.ipynb" in err
+    assert "holds files this command did not write (my_work.ipynb" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["my_work.ipynb"]
 
 
 def test_student_never_overwrites_without_force(tmp_path, capsys):
     out = tmp_path / "edition"
-    assert main(["student", "--out", str(out)]) == 0
+    assert main(["student", "--out", str(out), "--no-wheel"]) == 0
     assert (out / MARKER_FILE).exists()
     mine = out / "01_free_fall.ipynb"
     mine.write_text(mine.read_text(encoding="utf-8").replace("YOUR CODE HERE", "my answer"), encoding="utf-8")
     capsys.readouterr()
-    assert main(["student", "--out", str(out)]) == 2
+    assert main(["student", "--out", str(out), "--no-wheel"]) == 2
     assert "pass --force to replace them" in capsys.readouterr().err
     assert "my answer" in mine.read_text(encoding="utf-8")        # the student's work is still there
-    assert main(["student", "--out", str(out), "--force"]) == 0
+    assert main(["student", "--out", str(out), "--force", "--no-wheel"]) == 0
     assert "my answer" not in mine.read_text(encoding="utf-8")
 
 
@@ -245,3 +248,18 @@ def test_m2s_worked_example_runs_in_the_edition_and_only_the_students_own_cell_i
     assert len(failed) == 1, {k: e.evalue for k, e in failed.items()}
     (k,) = failed
     assert "YOUR CODE HERE" in nb.cells[k].source and "def kick_rhs" not in nb.cells[k].source
+
+
+def test_answer_cells_of_the_key_are_dropped_from_the_edition_and_the_nbgrader_source():
+    nb = nbformat.v4.new_notebook()
+    question = nbformat.v4.new_markdown_cell("**Why does it turn?** Think of the single screw.")
+    answer = nbformat.v4.new_markdown_cell("Because the single screw pushes the stern sideways.")
+    answer.metadata["tags"] = ["solution"]
+    code = nbformat.v4.new_code_cell(f"{BEGIN}\n# HINT: write x.\nx = 1\n{END}")
+    nb.cells = [question, answer, code]
+    edition, regions = student_notebook(nb)
+    texts = [c.source for c in edition.cells]
+    assert regions == 1 and question.source in texts and answer.source not in texts
+    graded, _ = nbgrader_notebook(nb, "demo")
+    assert question.source in [c.source for c in graded.cells]
+    assert answer.source not in [c.source for c in graded.cells]
