@@ -43,6 +43,18 @@ def _number(low, high, unit=""):
     return parse
 
 
+def _size(high, unit, side_note):
+    """Return an argparse type: text -> float with 0 < value <= high (a size; the side is another option)."""
+    def parse(text):
+        value = _finite_float(text)
+        if not 0 < value <= high:
+            raise argparse.ArgumentTypeError(f"must be more than 0 and at most {high:g} {unit} ({side_note}), "
+                                             f"got {value!r}")
+        return value
+    parse.__name__ = "size"
+    return parse
+
+
 def _ship_file(text):
     """Return text as the path of a ship file for argparse, or raise ArgumentTypeError if empty."""
     if not text.strip():
@@ -116,8 +128,10 @@ def cmd_circle(args):
 def cmd_zigzag(args):
     from .maneuvers import zigzag_test
     result = zigzag_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
-                         heading_deg=args.heading_deg, rate_deg_s=_rate(args), environment=_environment(args))
-    _print(result.metrics, args.json, f"Zig-zag {args.rudder_deg:g}/{args.heading_deg:g} (Exercise 7)")
+                         heading_deg=args.heading_deg, rate_deg_s=_rate(args), first_rudder=args.first_rudder,
+                         environment=_environment(args))
+    _print({**result.metrics, "first_rudder": args.first_rudder}, args.json,
+           f"Zig-zag {args.rudder_deg:g}/{args.heading_deg:g}, first rudder to {args.first_rudder} (Exercise 7)")
 
 
 def cmd_autopilot(args):
@@ -155,6 +169,18 @@ def _json_safe(values):
     return {key: clean(value) for key, value in values.items()}
 
 
+def _not_steady(args, result, what):
+    """Print a one-line warning and return exit code 1 if a stability trial had points that never
+    became steady within its time limit (their numbers are not steady turns); else return 0."""
+    count, total = result.metrics["unsteady_points"], len(result.points)
+    if not count:
+        return 0
+    hold = result.settings["max_hold_s"]
+    print(f"{args.prog_name} {args.command}: warning: {count} of {total} {what} did not become steady within "
+          f"max_hold_s = {hold:.0f} s; their values are not steady turns", file=sys.stderr)
+    return 1
+
+
 def cmd_spiral(args):
     from .stability_trials import DEFAULT_SPIRAL_STEPS_DEG, spiral_test
     steps = args.rudder_steps_deg or DEFAULT_SPIRAL_STEPS_DEG
@@ -164,19 +190,22 @@ def cmd_spiral(args):
         _print(_json_safe(values), True, "")
     else:
         _print({k: v for k, v in values.items() if k != "leg"}, False, "Direct (Dieudonne) spiral")
+    return _not_steady(args, result, "rudder steps")
 
 
 def cmd_reverse_spiral(args):
-    from .stability_trials import DEFAULT_REVERSE_RATES_DEG_S, reverse_spiral_test
-    rates = args.yaw_rates_deg_s or DEFAULT_REVERSE_RATES_DEG_S
-    result = reverse_spiral_test(_ship(args), speed_kn=args.speed_kn, yaw_rates_deg_s=rates, rate_deg_s=_rate(args))
+    from .stability_trials import reverse_spiral_test
+    result = reverse_spiral_test(_ship(args), speed_kn=args.speed_kn, yaw_rates_deg_s=args.yaw_rates_deg_s,
+                                 rate_deg_s=_rate(args))
     _print(_json_safe(result.metrics), args.json, "Reverse (Bech) spiral: mean rudder at each yaw rate")
+    return _not_steady(args, result, "yaw-rate targets")
 
 
 def cmd_pullout(args):
     from .stability_trials import pullout_test
     result = pullout_test(_ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg, rate_deg_s=_rate(args))
     _print(_json_safe(result.metrics), args.json, f"Pull-out from +-{abs(args.rudder_deg):g} deg turns")
+    return _not_steady(args, result, "sides")
 
 
 def cmd_criteria(args):
@@ -228,7 +257,7 @@ def _record_path(text):
 
 
 def cmd_evaluate(args):
-    from . import plots, records
+    from . import records
     from .criteria import judge
     evaluation = records.evaluate(_record_path(args.record), args.trial, angle_deg=args.angle_deg,
                                   execute_s=args.execute_s, length_m=args.length_m)
@@ -245,22 +274,51 @@ def cmd_evaluate(args):
             found = judge(L, speed, circle=m if args.trial == "circle" else None, zigzag_10=m if ten else None)
             values["imo"] = [{"criterion": c.name, "value": c.value, "limit": c.limit, "unit": c.unit,
                               "result": "pass" if c.passed else "FAIL"} for c in found]
-    if args.plot:
-        import matplotlib.pyplot as plt
-        figure = (plots.record_circle(evaluation).figure if args.trial == "circle"
-                  else plots.record_zigzag(evaluation, fit=records.fit_nomoto(evaluation.record,
-                                                                                 execute_s=m["execute_s"])))
-        figure.savefig(args.plot, dpi=120, bbox_inches="tight")
-        plt.close(figure)
+    # The metrics are printed before the figure is drawn: a plot path that cannot be written loses nothing.
     if args.json:
         clean = {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in values.items()}
         print(json.dumps(clean, indent=2))
-        return
-    imo = values.pop("imo", [])
-    _print({k: v for k, v in values.items() if not isinstance(v, str) or k == "turn_side"}, False,
-           f"{args.trial} record {args.record} (execute: {evaluation.execute.how})")
-    for c in imo:
-        print(f"  IMO {c['criterion']}: {c['value']:.3g} {c['unit']} (limit {c['limit']:.3g}) {c['result']}")
+    else:
+        imo = values.pop("imo", [])
+        _print({k: v for k, v in values.items() if not isinstance(v, str) or k == "turn_side"}, False,
+               f"{args.trial} record {args.record} (execute: {evaluation.execute.how})")
+        for note in evaluation.notes:
+            print(f"  note: {note}")
+        for c in imo:
+            print(f"  IMO {c['criterion']}: {c['value']:.3g} {c['unit']} (limit {c['limit']:.3g}) {c['result']}")
+    if args.plot:
+        sys.stdout.flush()
+        _save_record_plot(evaluation, args.plot)
+
+
+def _plot_path(text):
+    """Return the path a figure may be written to, or raise InputError naming --plot and the reason."""
+    path = Path(text)
+    if path.is_dir():
+        raise validate.InputError(f"--plot {text}: is a folder; give a file name such as {path / 'record.png'}")
+    folder = path.parent
+    if not folder.is_dir():
+        raise validate.InputError(f"--plot {text}: the folder {folder} does not exist (the metrics above are "
+                                  "complete; only the figure was not written)")
+    if path.suffix.lower().lstrip(".") not in ("png", "pdf", "svg", "jpg", "jpeg"):
+        raise validate.InputError(f"--plot {text}: the file name must end in .png, .pdf, .svg or .jpg")
+    return path
+
+
+def _save_record_plot(evaluation, text):
+    """Write the diagnostic figure of a record evaluation to the file text, or raise InputError."""
+    from . import plots, records
+    path = _plot_path(text)
+    import matplotlib.pyplot as plt
+    figure = (plots.record_circle(evaluation).figure if evaluation.kind == "circle"
+              else plots.record_zigzag(evaluation, fit=records.fit_nomoto(
+                  evaluation.record, execute_s=evaluation.metrics["execute_s"])))
+    try:
+        figure.savefig(path, dpi=120, bbox_inches="tight")
+    except OSError as error:
+        raise validate.InputError(f"--plot {text}: cannot be written ({error.strerror or error})") from None
+    finally:
+        plt.close(figure)
 
 
 def build_parser():
@@ -326,7 +384,13 @@ def build_parser():
                    help="duration in s (default: until the turn is steady, the model reference §9)")
     environment_options(p)
     p = add("zigzag", cmd_zigzag, "Exercise 7: zig-zag test")
-    ship_options(p, 10.0)
+    speed_option(p)
+    p.add_argument("--rudder-deg", type=_size(MAX_RUDDER_DEG, "deg", "the side is --first-rudder"), default=10.0,
+                   help=f"size of the rudder angle in deg, more than 0 up to {MAX_RUDDER_DEG:g} (the side is "
+                        "--first-rudder; a rudder smaller than the unstable ship's loop is refused with the reason)")
+    p.add_argument("--first-rudder", choices=("port", "starboard"), default="port",
+                   help="side of the first rudder and so of the first turn (default port)")
+    ship_file_option(p)
     p.add_argument("--heading-deg", type=_number(*validate.HEADING_RANGE_DEG, "deg"), default=10.0,
                    help="check heading in deg")
     rate_options(p)
@@ -354,10 +418,15 @@ def build_parser():
     speed_option(p)
     ship_file_option(p)
     p.add_argument("--yaw-rates-deg-s", type=_float_list, default=None, metavar="LIST",
-                   help="yaw rates to hold in deg/s, comma-separated (negative to port; default -0.28 ... 0.28)")
+                   help="yaw rates to hold in deg/s, comma-separated (negative to port; default -0.28 ... 0.28 "
+                        "at 15 kn, scaled with --speed-kn: the same turns in ship lengths)")
     rate_options(p)
     p = add("pullout", cmd_pullout, "Course stability: pull-out test to port and to starboard")
-    ship_options(p, 20.0)
+    speed_option(p)
+    p.add_argument("--rudder-deg", type=_size(MAX_RUDDER_DEG, "deg", "both sides are run"), default=20.0,
+                   help=f"size of the rudder angle of the turns before the return, in deg, more than 0 up to "
+                        f"{MAX_RUDDER_DEG:g} (both sides are run)")
+    ship_file_option(p)
     rate_options(p)
     p = add("criteria", cmd_criteria, "IMO MSC.137(76) criteria for the ship (runs all trials)")
     ship_file_option(p)
@@ -365,9 +434,9 @@ def build_parser():
     p.add_argument("record", metavar="RECORD.csv", help="the trial record (columns: the course's model reference, "
                    "§12), or the name of a sample shipped with the library, e.g. synthetic_zigzag_10_10.csv")
     p.add_argument("--trial", choices=("circle", "zigzag"), required=True, help="the maneuver in the record")
-    p.add_argument("--angle-deg", type=_number(-MAX_RUDDER_DEG, MAX_RUDDER_DEG, "deg"), default=None,
-                   help="commanded rudder angle in deg (zig-zag: rudder = check heading, e.g. 10 for 10/10); "
-                        "default: read from the record")
+    p.add_argument("--angle-deg", type=_size(MAX_RUDDER_DEG, "deg", "the side is read from the record"), default=None,
+                   help=f"size of the commanded rudder angle in deg, more than 0 up to {MAX_RUDDER_DEG:g} (zig-zag: "
+                        "rudder = check heading, e.g. 10 for 10/10); default: read from the record")
     p.add_argument("--length-m", type=_number(0.1, 1000.0, "m"), default=None,
                    help="ship (or model) length in m: lengths also in L, and the IMO verdict if speed_kn is recorded")
     p.add_argument("--execute-s", type=_number(0.0, 1e7, "s"), default=None,
@@ -407,10 +476,11 @@ def main(argv=None):
     """Run the command line; return the exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.prog_name = parser.prog
     try:
-        args.func(args)
+        code = args.func(args)
     except (ValueError, KeyError, FileNotFoundError) as error:  # ModelValidityError is a ValueError
         message = error.args[0] if error.args else str(error)
         print(f"{parser.prog} {args.command}: error: {message}", file=sys.stderr)
         return 2
-    return 0
+    return code or 0

@@ -10,6 +10,9 @@ worker asking for a notebook that is being executed waits for it instead of runn
 If the notebook fails, the error is kept as well (a failed run is not repeated by the next test that
 asks): every caller gets the same ``CellExecutionError``. Tests must treat the returned notebook as
 read-only (take a deep copy before changing it).
+
+The same run audits the notebook's figures (tests/figure_audit.py): the findings are in
+``nb.metadata["figure_audit"]`` (a list; empty when every figure hides no data).
 """
 import fcntl
 import hashlib
@@ -56,6 +59,7 @@ def _key(path):
 
 @cache
 def _executed(resolved: str):
+    from figure_audit import prelude
     from nbclient.exceptions import CellExecutionError
 
     from maneuverlib.course.run import execute
@@ -65,12 +69,14 @@ def _executed(resolved: str):
     with open(stem.with_suffix(".lock"), "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
         if not done.exists() and not failed.exists():
+            findings = stem.with_suffix(".figures.json")
             try:
-                nb = execute(path)
+                nb = execute(path, prelude=prelude(findings))
             except CellExecutionError as error:
                 failed.write_text(json.dumps({"traceback": error.traceback, "ename": error.ename,
                                               "evalue": error.evalue}), encoding="utf-8")
             else:
+                nb.metadata["figure_audit"] = json.loads(findings.read_text()) if findings.exists() else None
                 partial = done.with_suffix(".partial")
                 nbformat.write(nb, partial)
                 partial.replace(done)  # readers never see half a file

@@ -14,6 +14,7 @@ parse:
   myst_enable_extensions: [colon_fence, dollarmath, amsmath]
   myst_dmath_double_inline: true
 html:
+  favicon: favicon.svg   # docs/site/favicon.svg, copied beside this file by site.py
   use_repository_button: false
   use_issues_button: false
   use_edit_page_button: false

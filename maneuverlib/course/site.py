@@ -115,6 +115,7 @@ def stage(src, executed, repo=None):
     (src / "notebooks").mkdir(parents=True)
     (src / "docs").mkdir()
     shutil.copyfile(repo / "docs" / "site" / "_config.yml", src / "_config.yml")
+    shutil.copyfile(repo / "docs" / "site" / "favicon.svg", src / "favicon.svg")
     for stem, nb in executed.items():
         nbformat.write(static_explorers(nb)[0], src / "notebooks" / f"{stem}.ipynb")
     shutil.copyfile(repo / "docs" / "model.md", src / "docs" / "model.md")

@@ -7,7 +7,8 @@ released (``continuous_update=False``), not while they move.
 """
 from ..autopilot import PIDGains, autopilot_test, nomoto_gains
 from ..environment import Environment
-from .explorers import Explorer, _checkbox, _KeptLines, _legend_above, _number, _slider
+from . import controls as ui
+from .explorer_base import Explorer, KeptLines, legend_above
 
 DURATION_S = 600.0
 
@@ -22,14 +23,14 @@ class AutopilotExplorer(Explorer):
 
     def make_controls(self):
         controls = {
-            "wind_kn": _slider("wind", 30.0, 0.0, 60.0, 5.0, "kn", ".0f"),
-            "wind_from_deg": _slider("wind from", 90.0, 0.0, 345.0, 15.0, "deg", ".0f"),
-            "current_kn": _slider("current", 0.0, 0.0, 3.0, 0.5, "kn"),
-            "current_to_deg": _slider("current sets to", 270.0, 0.0, 345.0, 15.0, "deg", ".0f"),
-            "change_deg": _slider("course change (+ = stbd)", 0.0, -90.0, 90.0, 10.0, "deg", ".0f"),
-            "omega_rad_s": _slider("natural frequency w_n", 0.03, 0.01, 0.06, 0.005, "rad/s", ".3f"),
-            "damping": _slider("damping zeta", 1.0, 0.5, 1.5, 0.1, "", ".1f"),
-            "derivative": _checkbox("derivative term on", True),
+            "wind_kn": ui.slider("wind", 30.0, 0.0, 60.0, 5.0, "kn", ".0f"),
+            "wind_from_deg": ui.slider("wind from", 90.0, 0.0, 345.0, 15.0, "deg", ".0f"),
+            "current_kn": ui.slider("current", 0.0, 0.0, 3.0, 0.5, "kn"),
+            "current_to_deg": ui.slider("current sets to", 270.0, 0.0, 345.0, 15.0, "deg", ".0f"),
+            "change_deg": ui.slider("course change (+ = stbd)", 0.0, -90.0, 90.0, 10.0, "deg", ".0f"),
+            "omega_rad_s": ui.slider("natural frequency w_n", 0.03, 0.01, 0.06, 0.005, "rad/s", ".3f"),
+            "damping": ui.slider("damping zeta", 1.0, 0.5, 1.5, 0.1, "", ".1f"),
+            "derivative": ui.checkbox("derivative term on", True),
         }
         for control in controls.values():
             if hasattr(control, "continuous_update"):
@@ -45,11 +46,11 @@ class AutopilotExplorer(Explorer):
             ax.grid(True, alpha=0.3)
             ax.axhline(0.0, color="k", lw=0.6)
         self.kept = None
-        self.kept_error = _KeptLines(self.ax_error, 1)
-        self.kept_rudder = _KeptLines(self.ax_rudder, 1, label=None)
+        self.kept_error = KeptLines(self.ax_error, 1)
+        self.kept_rudder = KeptLines(self.ax_rudder, 1, label=None)
         self.error_line, = self.ax_error.plot([], [], color="C0", lw=2.0, label="heading error, this run")
         self.rudder_line, = self.ax_rudder.plot([], [], color="C1", lw=2.0, label="rudder, this run")
-        _legend_above(figure, 3, 0.9)
+        legend_above(figure, 3, 0.9)
         self.animate(*self.kept_error.lines, *self.kept_rudder.lines, self.error_line, self.rudder_line)
         self.scaled_axes = [self.ax_error, self.ax_rudder]
 
@@ -81,14 +82,14 @@ class AutopilotExplorer(Explorer):
         self.error_line.set_data(t, error)
         self.rudder_line.set_data(t, rudder)
         m = result.metrics
-        rows = [("heading error, largest [deg]", _number(m["heading_error_deg"], 3)),
-                ("steady rudder [deg]", _number(m["steady_rudder_deg"], 2)),
-                ("drift through the water [deg]", _number(m["steady_drift_deg"], 2)),
-                ("drift over ground [deg]", _number(m["steady_ground_drift_deg"], 2)),
-                ("extra thrust [% of R]", _number(m["extra_thrust_pct"], 1)),
-                ("rudder at its limit [%]", _number(m["rudder_at_limit_pct"], 0))]
+        rows = [("heading error, largest [deg]", ui.number(m["heading_error_deg"], 3)),
+                ("steady rudder [deg]", ui.number(m["steady_rudder_deg"], 2)),
+                ("drift through the water [deg]", ui.number(m["steady_drift_deg"], 2)),
+                ("drift over ground [deg]", ui.number(m["steady_ground_drift_deg"], 2)),
+                ("extra thrust [% of R]", ui.number(m["extra_thrust_pct"], 1)),
+                ("rudder at its limit [%]", ui.number(m["rudder_at_limit_pct"], 0))]
         if values["change_deg"]:
             settling = m["settling_time_s"]
-            rows += [("overshoot [deg]", _number(m["overshoot_deg"], 2)),
-                     ("settling time [s]", "not settled" if settling != settling else _number(settling, 0))]
-        return rows, ""
+            rows += [("overshoot [deg]", ui.number(m["overshoot_deg"], 2)),
+                     ("settling time [s]", "not settled" if settling != settling else ui.number(settling, 0))]
+        return rows, "", ""

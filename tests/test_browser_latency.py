@@ -1,0 +1,187 @@
+"""Latency of the explorers as a class sees it, under load: key press to new plot, and a 1 s drag.
+
+With a second process keeping one core busy (a Python busy loop, started by the test), each explorer
+(04-08) in the Lab (one notebook showing all five, file browser open) and in the dashboard takes
+24 key presses on its main slider in three rounds of 8, and one 1 s mouse drag of that slider. The
+bars: median <= 120 ms, 95th percentile <= 250 ms, the first press no slower than the 95th
+percentile of the rest, >= 8 frames during the drag and its last frame within 300 ms of the release.
+
+The figures, with the load average at each measurement, go to artifacts/browser_latency.json and
+.txt, which `make bench` prints. The bars are asserted on CI and wherever the load beside this test
+leaves a core free; on a machine loaded beyond its cores (this course's shared one) they are
+reported, not asserted - a bar met there would say nothing about a classroom.
+"""
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import nbformat
+import pytest
+from browser_session import ARTIFACTS
+from explorer_pages import image, open_and_run_all, press, to_top
+
+from maneuverlib.teach.explorers import ALL
+
+pytestmark = [pytest.mark.browser, pytest.mark.slow]
+
+ROUNDS, PRESSES = 3, 8
+MEDIAN_MS, P95_MS, DRAG_FRAMES, AFTER_RELEASE_MS = 120.0, 250.0, 8, 300.0
+# The main slider's first key of each explorer (away from an end of its range), in ALL's order.
+KEYS = {"RunExplorer": ("ArrowRight", "ArrowLeft"), "VariantExplorer": ("ArrowRight", "ArrowLeft"),
+        "CircleExplorer": ("ArrowLeft", "ArrowRight"), "ZigzagExplorer": ("ArrowRight", "ArrowLeft"),
+        "StabilityExplorer": ("ArrowRight", "ArrowLeft")}
+TABS = ["04 fixed rudder", "05 derivatives", "06 turning circle", "07 zig-zag", "08 course stability"]
+
+FRAMES_JS = """(el) => {
+    window.__frames = [];
+    const img = el.querySelector('img.explorer-plot');
+    new MutationObserver(() => window.__frames.push(performance.now())).observe(img, {attributes: true,
+                                                                                   attributeFilter: ['src']});
+}"""
+
+
+def percentile(values, q):
+    """Return the q-th percentile (0-100) of values, linearly interpolated."""
+    ordered = sorted(values)
+    k = (len(ordered) - 1) * q / 100
+    low = int(k)
+    high = min(low + 1, len(ordered) - 1)
+    return ordered[low] + (ordered[high] - ordered[low]) * (k - low)
+
+
+def measure_presses(page, explorer, keys):
+    """Return the latencies (ms) of ROUNDS x PRESSES key presses, the first one of the explorer first."""
+    times = []
+    for _ in range(ROUNDS):
+        for k in range(PRESSES):
+            times.append(1e3 * press(page, explorer, 0, keys[k % 2])[0])
+        page.wait_for_timeout(300)
+    return times
+
+
+def measure_drag(page, explorer):
+    """Drag the main slider's handle for 1 s; return (frames, ms from release to the last frame, value)."""
+    explorer.evaluate(FRAMES_JS)
+    handle = explorer.locator(".widget-slider").first.locator(".noUi-handle")
+    track = explorer.locator(".widget-slider").first.locator(".noUi-base, .noUi-target").first
+    box, handle_box = track.bounding_box(), handle.bounding_box()
+    x0, y = handle_box["x"] + handle_box["width"] / 2, handle_box["y"] + handle_box["height"] / 2
+    x1 = box["x"] + (0.25 if x0 > box["x"] + box["width"] / 2 else 0.75) * box["width"]
+    page.mouse.move(x0, y)
+    page.mouse.down()
+    steps, started = 30, time.perf_counter()
+    for k in range(1, steps + 1):
+        page.mouse.move(x0 + (x1 - x0) * k / steps, y)
+        page.wait_for_timeout(max(0.0, 1e3 * (started + k / steps - time.perf_counter())))
+    released = page.evaluate("() => performance.now()")
+    page.mouse.up()
+    page.wait_for_timeout(1500)
+    frames = page.evaluate("() => window.__frames")
+    value = explorer.locator(".widget-readout").first.inner_text()
+    return len(frames), (max(frames) - released) if frames else float("inf"), value
+
+
+def measure(page, explorer, name, where, keys):
+    """Return the figures of one explorer (latencies, first press, drag) with the load average."""
+    to_top(page, explorer)
+    image(explorer).wait_for()
+    load = os.getloadavg()[0]
+    times = measure_presses(page, explorer, keys)
+    frames, after_ms, value = measure_drag(page, explorer)
+    final_ms, text = press(page, explorer, 0, keys[0])   # still answering after the drag
+    return {"explorer": name, "where": where, "load_average": round(load, 2), "presses": len(times),
+            "median_ms": round(statistics.median(times), 1), "p95_ms": round(percentile(times, 95), 1),
+            "max_ms": round(max(times), 1), "first_ms": round(times[0], 1),
+            "drag_frames": frames, "last_frame_after_release_ms": round(after_ms, 1),
+            "kernel_last_update": explorer.locator(".explorer-status").inner_text(), "final_value": value,
+            "metrics_after": text[:80], "after_drag_press_ms": round(1e3 * final_ms, 1)}
+
+
+def busy_core():
+    """Start a process that keeps one core busy; return it."""
+    return subprocess.Popen([sys.executable, "-c", "while True: pass"])
+
+
+def record(figures, note):
+    """Write the figures to artifacts/ (JSON for `make bench`, a text table) and print them."""
+    ARTIFACTS.mkdir(exist_ok=True)
+    (ARTIFACTS / "browser_latency.json").write_text(json.dumps({"note": note, "figures": figures}, indent=1))
+    lines = [note, f"{'where':<10} {'explorer':<18} {'load':>5} {'median':>7} {'p95':>6} {'max':>6} {'first':>6} "
+             f"{'frames':>6} {'after release':>13}"]
+    lines += [f"{f['where']:<10} {f['explorer']:<18} {f['load_average']:5.1f} {f['median_ms']:7.0f} {f['p95_ms']:6.0f} "
+              f"{f['max_ms']:6.0f} {f['first_ms']:6.0f} {f['drag_frames']:6d} {f['last_frame_after_release_ms']:13.0f}"
+              for f in figures]
+    (ARTIFACTS / "browser_latency.txt").write_text("\n".join(lines) + "\n")
+    print("\n" + "\n".join(lines))
+
+
+def failures(figures):
+    """Return the bars each explorer misses."""
+    missed = []
+    for f in figures:
+        name = f"{f['where']} {f['explorer']}"
+        if f["median_ms"] > MEDIAN_MS:
+            missed.append(f"{name}: median {f['median_ms']} ms > {MEDIAN_MS}")
+        if f["p95_ms"] > P95_MS:
+            missed.append(f"{name}: p95 {f['p95_ms']} ms > {P95_MS}")
+        if f["first_ms"] > max(f["p95_ms"], MEDIAN_MS):
+            missed.append(f"{name}: first press {f['first_ms']} ms slower than the p95 {f['p95_ms']} ms")
+        if f["drag_frames"] < DRAG_FRAMES:
+            missed.append(f"{name}: {f['drag_frames']} frames in a 1 s drag < {DRAG_FRAMES}")
+        if f["last_frame_after_release_ms"] > AFTER_RELEASE_MS:
+            missed.append(f"{name}: last frame {f['last_frame_after_release_ms']} ms after release")
+    return missed
+
+
+def all_explorers_notebook():
+    """Return a notebook that shows the five explorers, one per cell."""
+    cells = [nbformat.v4.new_code_cell("from IPython.display import display\n"
+                                       "from maneuverlib.teach.explorers import ALL")]
+    cells += [nbformat.v4.new_code_cell(f"display(ALL[{k}]())") for k in range(len(ALL))]
+    notebook = nbformat.v4.new_notebook()
+    notebook.cells = cells
+    notebook.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    return notebook
+
+
+def test_key_press_and_drag_latency_under_load(lab, dashboard, browser):
+    quiet_load = os.getloadavg()[0]
+    busy = busy_core()
+    figures = []
+    page = browser.new_page()
+    try:
+        time.sleep(2)
+        first = open_and_run_all(page, lab, lab.write("explorers_latency", all_explorers_notebook()))
+        assert first.locator("img.explorer-plot").is_visible()
+        page.locator(".maneuver-explorer").nth(len(ALL) - 1).locator("img.explorer-plot").wait_for()
+        for k, cls in enumerate(ALL):
+            explorer = page.locator(".maneuver-explorer").nth(k)
+            figures.append(measure(page, explorer, cls.__name__, "Lab", KEYS[cls.__name__]))
+        page.close()
+        lab.shutdown_kernels()
+        dashboard.wait_until_warm()
+        page = browser.new_page()
+        page.goto(dashboard.url, timeout=120_000)
+        page.locator(".maneuver-explorer img.explorer-plot").first.wait_for(state="visible", timeout=120_000)
+        for k, (cls, title) in enumerate(zip(ALL, TABS)):
+            page.get_by_role("tab", name=title).click()
+            explorer = page.locator(".maneuver-explorer").nth(k)
+            explorer.wait_for(state="visible")
+            figures.append(measure(page, explorer, cls.__name__, "dashboard", KEYS[cls.__name__]))
+    finally:
+        busy.kill()
+        busy.wait()
+        if not page.is_closed():
+            page.close()
+    cores = os.cpu_count()
+    note = (f"key press -> new plot ({ROUNDS}x{PRESSES} presses) and a 1 s drag, with one core kept busy by the test; "
+            f"load average before the test {quiet_load:.1f} on {cores} cores, during each measurement in the table")
+    record(figures, note)
+    missed = failures(figures)
+    if os.environ.get("CI") or quiet_load < cores - 1:
+        assert not missed, "\n".join(missed)
+    elif missed:
+        print(f"NOT asserted (load average {quiet_load:.1f} on {cores} cores before the test):\n" + "\n".join(missed))
