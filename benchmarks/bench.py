@@ -247,6 +247,12 @@ def main(argv=None):
     print("\ncourse stability (benchmarks/bench_stability.py)")
     for key, value in stability().items():
         print(f"  {key:<32} {value:10.4g}")
+    artifacts = Path(__file__).resolve().parent.parent / "artifacts"
+    latency = artifacts / "browser_latency.txt"
+    if latency.exists():   # written by tests/test_browser_latency.py (a real browser, under load)
+        print(f"\nexplorers in the browser, last run of tests/test_browser_latency.py, ms\n{latency.read_text()}")
+    else:
+        print("\nexplorers in the browser: run pytest tests/test_browser_latency.py for the figures")
     if args.grading:
         per_student, generate = autograde_per_student()
         print(f"\nnbgrader: generate_assignment {generate:.1f} s, autograde {per_student:.1f} s per student")

@@ -39,6 +39,9 @@ BEGIN = "### BEGIN SOLUTION"
 END = "### END SOLUTION"
 HINT = re.compile(r"^\s*# HINT:")
 MARKER_FILE = ".student-edition"
+# A markdown cell tagged so is an answer of the key (to a "why" or "reflect" question): the lesson asks,
+# the key answers. The edition and the nbgrader source drop it.
+ANSWER_TAG = "solution"
 NBGRADER_MARKER = "nbgrader source"     # the first words of the marker file of an nbgrader source folder
 COURSE_MAP = "00_course.ipynb"
 WHEEL = f"maneuverlib-{__version__}-py3-none-any.whl"
@@ -151,6 +154,11 @@ def strip_solutions(source):
     return "\n".join(out), count
 
 
+def is_answer_cell(cell):
+    """Return whether a cell is a markdown answer of the key (tagged ANSWER_TAG)."""
+    return cell.cell_type == "markdown" and ANSWER_TAG in cell.get("metadata", {}).get("tags", [])
+
+
 def has_solutions(nb):
     """Return whether a notebook has at least one solution region in a code cell."""
     return any(c.cell_type == "code" and BEGIN in c.source for c in nb.cells)
@@ -174,6 +182,7 @@ def student_notebook(nb, name=None):
     unwritten exercise name it.
     """
     nb = nbformat.from_dict(nb)
+    nb.cells = [c for c in nb.cells if not is_answer_cell(c)]
     total = 0
     for cell in nb.cells:
         if cell.cell_type == "code":
@@ -361,7 +370,8 @@ def nbgrader_notebook(nb, stem, points=1):
     self-check become autograded test cells (grade, locked, ``points`` each) with a hidden test of
     stored reference values (:mod:`maneuverlib.teach.grading`); every other cell is left alone. The
     edition's note and the cell guard open the notebook. The explorer cells (widgets) and the
-    markdown heading just before them are dropped.
+    markdown heading just before them are dropped, and so are the key's answer cells (markdown tagged
+    ANSWER_TAG).
     """
     nb = nbformat.from_dict(nb)
     cells, total, answers, checks = [], 0, 0, 0
@@ -370,6 +380,8 @@ def nbgrader_notebook(nb, stem, points=1):
             if cells and cells[-1].cell_type == "markdown" and "Explore" in cells[-1].source:
                 cells.pop()
             continue
+        if is_answer_cell(cell):
+            continue  # the key's written answers stay with the instructor, as in the edition
         cell = nbformat.from_dict(cell)
         if cell.cell_type == "code":
             cell.outputs, cell.execution_count = [], None
