@@ -99,6 +99,8 @@ PENDING = {
     (f"maneuverlib.teach.{module}", f"maneuverlib.teach.explorers.{name}")
     for module in ("stability_explorer", "autopilot_explorer")
     for name in ("_checkbox", "_KeptLines", "_legend_above", "_number", "_slider")}
+# The autopilot (issue 28) steps the integrator itself with simulate's private step output.
+PENDING.add(("maneuverlib.autopilot", "maneuverlib.simulate._StepOutput"))
 
 
 def test_no_module_imports_another_modules_private_name():
