@@ -16,8 +16,10 @@ from maneuverlib.course.student import (
     END,
     MARKER_FILE,
     build_student_edition,
+    is_answer_cell,
     nbgrader_notebook,
     strip_solutions,
+    student_notebook,
 )
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -93,8 +95,9 @@ def test_student_edition_holds_no_solution_line(edition, path):
     assert student.cells[0].source.startswith(EDITION_NOTE)  # it says that maneuverlib holds the solutions
     assert "reference solutions" in EDITION_NOTE
     body = [c for c in student.cells[1:] if "selfcheck.install_cell_guard()" not in c.source]
-    assert len(body) == len(solution.cells)
-    for a, b in zip(body, solution.cells):                   # everything outside the regions is unchanged
+    kept = [c for c in solution.cells if not is_answer_cell(c)]   # the key's answer cells are left out
+    assert len(body) == len(kept)
+    for a, b in zip(body, kept):                             # everything outside the regions is unchanged
         if BEGIN not in b.source:
             assert a.source == b.source
 
@@ -245,3 +248,18 @@ def test_m2s_worked_example_runs_in_the_edition_and_only_the_students_own_cell_i
     assert len(failed) == 1, {k: e.evalue for k, e in failed.items()}
     (k,) = failed
     assert "YOUR CODE HERE" in nb.cells[k].source and "def kick_rhs" not in nb.cells[k].source
+
+
+def test_answer_cells_of_the_key_are_dropped_from_the_edition_and_the_nbgrader_source():
+    nb = nbformat.v4.new_notebook()
+    question = nbformat.v4.new_markdown_cell("**Why does it turn?** Think of the single screw.")
+    answer = nbformat.v4.new_markdown_cell("Because the single screw pushes the stern sideways.")
+    answer.metadata["tags"] = ["solution"]
+    code = nbformat.v4.new_code_cell(f"{BEGIN}\n# HINT: write x.\nx = 1\n{END}")
+    nb.cells = [question, answer, code]
+    edition, regions = student_notebook(nb)
+    texts = [c.source for c in edition.cells]
+    assert regions == 1 and question.source in texts and answer.source not in texts
+    graded, _ = nbgrader_notebook(nb, "demo")
+    assert question.source in [c.source for c in graded.cells]
+    assert answer.source not in [c.source for c in graded.cells]
