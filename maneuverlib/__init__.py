@@ -16,7 +16,7 @@ Subpackages: ``maneuverlib.teach`` (self-checks, explorers; the ``lab`` extra) a
 ``maneuverlib.course`` (student edition, report, website; the ``course`` extra).
 """
 from ._version import __version__ as __version__  # one place: maneuverlib/_version.py
-from .abs_model import ModelValidityError, hull_forces, prepare
+from .abs_model import ModelValidityError, accelerations, hull_forces, prepare
 from .balls import drop, throw
 from .criteria import IMOAssessment, criteria_table, imo_criteria, judge
 from .datafiles import data_path
@@ -48,7 +48,7 @@ __all__ = [
     # the steady turns and the linear model
     "SteadyTurnCurve", "steady_turn_curve", "stability_index", "eigenvalues", "nomoto",
     # the model itself (Exercises 3-5 call it directly)
-    "prepare", "hull_forces",
+    "prepare", "hull_forces", "accelerations",
     # the IMO criteria
     "IMOAssessment", "imo_criteria", "judge", "criteria_table",
     # measured records (Assignment M1)

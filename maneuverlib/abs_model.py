@@ -190,12 +190,34 @@ def prepare(ship: "Ship") -> Model:
                  forces_prime=prime_force_function(ship.derivatives))
 
 
-def accelerations(ship, u, v, r, delta, u_c):
+def accelerations(ship: "Ship", u: float, v: float, r: float, delta: float,
+                  u_c: float) -> tuple[float, float, float]:
     """Return (u_dot, v_dot, r_dot) in m/s^2 and rad/s^2 at one state (for checks and tables).
 
-    Each input is checked against the model's range (InputError naming it): 0 < u and |v| up to twice
-    the fastest command speed (m/s), |r| up to 1 rad/s, |delta| up to the rudder limit (rad), and
-    u_c a command speed of the course's range (m/s).
+    Parameters
+    ----------
+    ship : Ship
+        The ship.
+    u : float
+        Surge speed in m/s, 0 < u <= twice the fastest command speed (30 kn).
+    v : float
+        Sway speed in m/s, within +- twice the fastest command speed.
+    r : float
+        Yaw rate in rad/s, within +-1.
+    delta : float
+        Rudder angle in rad, positive to port, within the rudder limit (35 deg).
+    u_c : float
+        Command speed in m/s, within the course's range (0.5 to 30 kn).
+
+    Returns
+    -------
+    tuple of float
+        (u_dot in m/s^2, v_dot in m/s^2, r_dot in rad/s^2).
+
+    Raises
+    ------
+    InputError
+        For an input outside its range (the message names it).
     """
     fastest = knots_to_m_s(MAX_SPEED_KN)
     u_c = validate.in_range("u_c", u_c, knots_to_m_s(MIN_SPEED_KN), fastest, "m/s")
