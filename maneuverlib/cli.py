@@ -226,7 +226,8 @@ def cmd_student(args):
         names = resolve_notebooks(args.notebooks) if args.notebooks else None   # paths, names or numbers
         written = build_nbgrader_source(args.out, names=names, force=args.force)
     elif args.notebooks:
-        raise ValueError("naming notebooks needs --nbgrader (the student edition holds every notebook with exercises)")
+        raise validate.InputError("naming notebooks needs --nbgrader (the student edition holds every notebook "
+                                  "with exercises)")
     else:
         written = build_student_edition(args.out, force=args.force, wheel=not args.no_wheel)
     for path in written:
@@ -479,7 +480,7 @@ def main(argv=None):
     args.prog_name = parser.prog
     try:
         code = args.func(args)
-    except (ValueError, KeyError, FileNotFoundError) as error:  # ModelValidityError is a ValueError
+    except (ValueError, KeyError, FileNotFoundError) as error:  # InputError (every refusal) is a ValueError
         message = error.args[0] if error.args else str(error)
         print(f"{parser.prog} {args.command}: error: {message}", file=sys.stderr)
         return 2

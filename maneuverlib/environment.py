@@ -128,7 +128,7 @@ def prepare_in(model, environment):
     return EnvironmentModel(base=model, current_n=cn, current_e=ce, wind_n=wn, wind_e=we, loads=loads)
 
 
-def through_water(model, t, x0, y0):
+def through_water(model, t, x0, y0) -> tuple[float, float]:
     """Return the position (m) relative to the water at t (s): the ground position minus the drift
     the current has given since t = 0; unchanged without a current."""
     if not isinstance(model, EnvironmentModel):

@@ -17,10 +17,10 @@ import numpy as np
 import pandas as pd
 
 from . import validate
-from .maneuvers import environment_setting, initial_state, trial_setup
 from .results import TrialResult, mark_at
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
 from .steady_turn import AUTO_LIMIT_DEG_S
+from .trial_base import environment_setting, initial_state, trial_setup
 from .units import DEFAULT_RUDDER_RATE_DEG_S, m_s_to_knots
 
 # The steadiness criterion of every trial here, in the ship's own time (docs/model.md §3: in
@@ -64,6 +64,28 @@ def is_steady(t_s, r_deg_s, window_s=300.0, tol_deg_s=0.0002):
     shorter than window_s is never steady. This is the rule of notebook 08's exercise, in seconds
     and deg/s (the defaults are the trials' criterion at 15 kn); the trials themselves apply the
     stricter band rule of :func:`steadiness` in the ship's own time.
+
+    Parameters
+    ----------
+    t_s : array_like of float
+        Sample times in s, increasing.
+    r_deg_s : array_like of float
+        Yaw rate at those times in deg/s.
+    window_s : float, optional
+        The window in s (> 0); default 300.
+    tol_deg_s : float, optional
+        The tolerance in deg/s (> 0); default 0.0002.
+
+    Returns
+    -------
+    bool
+        Whether the yaw rate changed by less than ``tol_deg_s`` over the last ``window_s``.
+
+    Examples
+    --------
+    >>> from maneuverlib import is_steady
+    >>> is_steady([0.0, 300.0, 600.0], [0.1, 0.1, 0.1])
+    True
     """
     t = np.asarray(t_s, dtype=float)
     r = np.asarray(r_deg_s, dtype=float)
@@ -141,6 +163,54 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
     ``loop_width_deg``, their distance (0 without a loop); ``loop_height_deg_s``, the difference
     of the two legs' yaw rates at zero rudder (NaN if the sequence misses 0); ``total_time_s``;
     and the point lists ``rudder_deg``, ``yaw_rate_deg_s`` (both legs, in trial order).
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    rudder_steps_deg : sequence of float, optional
+        At least 3 rudder angles in deg (positive to port, within +-35), strictly falling or rising,
+        from one extreme to the other; default 10 to -10 deg, finer near zero.
+    rate_deg_s : float or None, optional
+        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
+        instantaneously.
+    window_s : float or None, optional
+        Steadiness window in s (10 to 3600); None, the default, is 6.6 L/V (300 s at 15 kn).
+    tol_deg_s : float or None, optional
+        Steady: the yaw rate stays within this band (deg/s) over the whole window; None, the
+        default, is 1.6e-4 in r' = r L / V (0.0002 deg/s at 15 kn).
+    max_hold_s : float or None, optional
+        A hold not steady after this long (s) is kept with ``steady = False``; None, the default, is
+        450 L/V.
+    sample_s : float, optional
+        Sampling interval of ``series`` in s, 0.01 to 600; default 5.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "spiral"; ``points`` one row per step; ``metrics`` as above; ``marks``
+        ``jump_down``, ``jump_up``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import spiral_test
+    >>> spiral = spiral_test(speed_kn=15)
+    >>> spiral.points[["leg", "rudder_deg", "r_deg_s"]].head(3)  # doctest: +SKIP
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s)
@@ -220,6 +290,53 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
     ``residual_yaw_rate_port_deg_s``, ``residual_yaw_rate_starboard_deg_s``, their difference
     ``residual_difference_deg_s`` (an estimate of the loop height), the steady rates before the
     return and the times the decay took.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    rudder_deg : float, optional
+        Size of the rudder angle of the turns in deg, nonzero, at most 35; default 20.
+    rate_deg_s : float or None, optional
+        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
+        instantaneously.
+    window_s : float or None, optional
+        Steadiness window in s (10 to 3600); None, the default, is 6.6 L/V (300 s at 15 kn).
+    tol_deg_s : float or None, optional
+        Steady: the yaw rate stays within this band (deg/s) over the whole window; None, the
+        default, is 1.6e-4 in r' = r L / V (0.0002 deg/s at 15 kn).
+    max_hold_s : float or None, optional
+        A hold not steady after this long (s) is kept with ``steady = False``; None, the default, is
+        450 L/V.
+    sample_s : float, optional
+        Sampling interval of ``series`` in s, 0.01 to 600; default 5.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "pullout"; ``series``, ``points`` (one row per side) and ``metrics`` as above;
+        ``marks`` ``return_port``, ``return_starboard``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import pullout_test
+    >>> pullout = pullout_test(rudder_deg=20)
+    >>> pullout.metrics["residual_difference_deg_s"]  # doctest: +SKIP
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s)
@@ -277,13 +394,63 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=None,
     to 1.6e-3 in r' (0.002 deg/s at 15 kn). A sampled PI controller on the yaw rate steers through the
     rate-limited gear: every
     ``controller_step_s`` it sets the command ``gain_s * (e + integral(e) / integral_time_s)`` with
-    ``e = r - r_target`` (positive rudder turns to port, so a yaw rate above the target asks for
-    more port rudder), clipped to the rudder limit (the integral then stops: no wind-up). The
+    ``e = r - r_target``, clipped to the rudder limit (the integral then stops: no wind-up). The
     targets are held in the given order, each starting from the last. A target is settled when over
     the last ``window_s`` the yaw rate stayed within ``tol_deg_s`` of it and the window's mean
     rudder moved less than 0.01 deg from the window before; that window's mean rudder and yaw rate
     are recorded. Metrics: the point lists ``rudder_deg``, ``yaw_rate_deg_s``, ``target_yaw_rate_deg_s``,
     ``total_time_s`` and ``unsteady_points`` (targets not settled within ``max_hold_s``).
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    yaw_rates_deg_s : sequence of float or None, optional
+        Target yaw rates in deg/s, at least one, each within +-2; None, the default, is -0.28 to
+        0.28 deg/s in 0.04 steps at 15 kn, scaled with the speed.
+    rate_deg_s : float or None, optional
+        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
+        instantaneously.
+    gain_s, integral_time_s, controller_step_s : float or None, optional
+        The PI controller's gain and integral time (s, 1 to 10^4) and sampling interval (s);
+        None, the defaults, are 300 s, 150 s and 10 s at 15 kn, in the ship's own time.
+    window_s : float or None, optional
+        Steadiness window in s (10 to 3600); None, the default, is 6.6 L/V (300 s at 15 kn).
+    tol_deg_s : float or None, optional
+        Steady: the yaw rate stays within this band (deg/s) over the whole window; None, the
+        default, is 1.6e-4 in r' = r L / V (0.0002 deg/s at 15 kn).
+    max_hold_s : float or None, optional
+        A hold not steady after this long (s) is kept with ``steady = False``; None, the default, is
+        450 L/V.
+    sample_s : float, optional
+        Sampling interval of ``series`` in s, 0.01 to 600; default 5.
+    rtol, atol : float, optional
+        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
+        defaults 1e-6 and 1e-8.
+    environment : Environment or None, optional
+        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "reverse_spiral"; ``points`` one row per target (mean yaw rate and rudder, time
+        held, settled); ``metrics`` as above.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range (the message names it, its value and the range), or a
+        trial that cannot be completed with these settings (the message says why).
+    ModelValidityError
+        If the run leaves the model's range of validity (u <= 0).
+
+    Examples
+    --------
+    >>> from maneuverlib import reverse_spiral_test
+    >>> reverse = reverse_spiral_test(yaw_rates_deg_s=[-0.2, 0.0, 0.2])
+    >>> reverse.metrics["rudder_deg"]  # doctest: +SKIP
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s, tol_prime=REVERSE_TOL_PRIME)

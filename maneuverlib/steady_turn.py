@@ -9,6 +9,7 @@ measures the same curve by simulated trials.
 Sign convention as everywhere in the course: positive rudder turns to port, so ``r < 0``.
 """
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -17,7 +18,7 @@ from scipy.optimize import brentq, fsolve
 
 from . import validate
 from .abs_model import prepare
-from .ship import ship_or_default
+from .ship import Ship, ship_or_default
 from .units import knots_to_m_s
 
 # Continuation of the steady-turn curve: the largest step in nondimensional yaw rate r' = r L / V
@@ -112,7 +113,7 @@ def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
 
     ``magnitudes`` are the sizes of the yaw rates wanted on this side (rad/s). With ``auto`` the
     walk goes on, in steps of CURVE_STEP_PRIME in r', until the rudder passes its limit or no steady turn
-    exists any more; otherwise a wanted yaw rate without a steady turn raises ValueError.
+    exists any more; otherwise a wanted yaw rate without a steady turn raises InputError.
     """
     far = math.radians(AUTO_LIMIT_DEG_S) if auto else max(magnitudes, default=0.0)
     # at most 0.005 deg/s (the step that follows the curve's bend at high speed) and CURVE_STEP_PRIME in r'
@@ -126,7 +127,7 @@ def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
             if auto:
                 break
             reach = math.degrees(side * grid[max(len(found) - 1, 0)])
-            raise ValueError(
+            raise validate.InputError(
                 f"yaw_rates_deg_s: no steady turn at r = {math.degrees(r):.4g} deg/s with the rudder "
                 f"within +-{math.degrees(max_rudder_rad):g} deg; the steady yaw rates of this ship "
                 f"reach about {reach:.3g} deg/s on this side")
@@ -166,7 +167,9 @@ def _rudder_crossings(model, u_c, walk, target):
     return tuple(rates)
 
 
-def steady_turn_curve(ship=None, speed_kn=15.0, yaw_rates_deg_s=None, max_rudder_deg=35.0):
+def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
+                      yaw_rates_deg_s: Sequence[float] | None = None,
+                      max_rudder_deg: float = 35.0) -> SteadyTurnCurve:
     """Return the SteadyTurnCurve: the steady turns solved from u_dot = v_dot = r_dot = 0.
 
     At each yaw rate r the surge speed u, the sway speed v and the rudder angle delta that make all
@@ -175,21 +178,51 @@ def steady_turn_curve(ship=None, speed_kn=15.0, yaw_rates_deg_s=None, max_rudder
     the unstable middle branch is followed like the stable ones. ``yaw_rates_deg_s=None`` walks out
     on both sides until the rudder passes ``max_rudder_deg`` or no steady turn exists. The folds
     are located by brentq on the slope d delta / d r, and the zero-rudder turns by brentq on delta.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    yaw_rates_deg_s : sequence of float or None, optional
+        Yaw rates (deg/s, each within +-2) to tabulate; None, the default, walks out on both sides
+        until the rudder passes ``max_rudder_deg`` or no steady turn exists.
+    max_rudder_deg : float, optional
+        Largest rudder angle of the curve in deg, 1 to 90; default 35.
+
+    Returns
+    -------
+    SteadyTurnCurve
+        ``points`` (r_deg_s, rudder_deg, u_m_s, v_m_s, speed_m_s, drift_deg, stable), ``folds``,
+        ``zero_rudder_deg_s`` and ``loop_width_deg``.
+
+    Raises
+    ------
+    InputError
+        For an argument outside its range, or an asked-for yaw rate with no steady turn within
+        the rudder limit.
+
+    Examples
+    --------
+    >>> from maneuverlib import steady_turn_curve
+    >>> curve = steady_turn_curve(speed_kn=15)
+    >>> round(curve.loop_width_deg, 2), [round(r, 3) for r in curve.zero_rudder_deg_s]
+    (7.16, [-0.254, 0.018, 0.228])
     """
     ship = ship_or_default(ship)
     u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
     max_rudder = math.radians(validate.in_range("max_rudder_deg", max_rudder_deg, 1.0, 90.0, "deg"))
     model = prepare(ship)
     auto = yaw_rates_deg_s is None
-    if auto:
-        targets = []
-    else:
+    targets: list[float] = []
+    if yaw_rates_deg_s is not None:
         asked = [validate.in_range("yaw_rates_deg_s", x, -AUTO_LIMIT_DEG_S, AUTO_LIMIT_DEG_S, "deg/s")
                  for x in np.atleast_1d(yaw_rates_deg_s).tolist()]
         names = {math.radians(x): x for x in asked}  # report the rates exactly as asked
         targets = list(names)
         if not targets:
-            raise ValueError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
+            raise validate.InputError("yaw_rates_deg_s must hold at least one yaw rate, got an empty sequence")
     solutions = {}
     for side in (-1.0, 1.0):
         wanted = [abs(t) for t in targets if t * side >= 0]
@@ -218,3 +251,59 @@ def steady_turn_curve(ship=None, speed_kn=15.0, yaw_rates_deg_s=None, max_rudder
     points = pd.DataFrame(rows)
     return SteadyTurnCurve(points=points, folds=tuple(folds), zero_rudder_deg_s=zeros, speed_kn=float(speed_kn),
                            ship=ship, walk=walk_pairs)
+
+
+# ---------------------------------------------------------------------------------------------
+# The straight course (r = 0): the neutral rudder
+
+
+@dataclass(frozen=True)
+class NeutralRudder:
+    """The steady straight course: the rudder angle (deg) that holds it, and u, v there (m/s)."""
+
+    rudder_deg: float
+    u_m_s: float
+    v_m_s: float
+
+
+def neutral_rudder(ship: Ship | None = None, speed_kn: float = 15.0) -> NeutralRudder:
+    """Return the NeutralRudder of the steady straight course (r = 0) at command speed_kn.
+
+    Solves u_dot = v_dot = r_dot = 0 with r = 0 for u, v and the rudder angle that cancels the
+    single-screw asymmetry.
+
+    Parameters
+    ----------
+    ship : Ship or None, optional
+        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    speed_kn : float, optional
+        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+
+    Returns
+    -------
+    NeutralRudder
+        ``rudder_deg`` (positive to port) and the ``u_m_s``, ``v_m_s`` of that course.
+
+    Raises
+    ------
+    InputError
+        For a bad argument, or when no steady straight course exists for this ship.
+    """
+    ship = ship_or_default(ship)
+    u_c = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
+
+    model = prepare(ship)
+
+    def residual(x):
+        u, v, delta = x
+        if not u > 0:
+            return [1e3, 1e3, 1e3]  # outside the model: push the solver back
+        du, dv, dr = model.rhs(0.0, np.array([u, v, 0.0, 0.0, 0.0, 0.0, delta]), u_c, 0.0)[:3]
+        return [du / u_c * 100, dv / u_c * 100, dr * ship.L_m / u_c * 100]
+
+    solution, info, ok, message = fsolve(residual, [u_c, 0.0, 0.0], full_output=True, xtol=1e-13)
+    if ok != 1:
+        raise validate.InputError(f"no steady straight course found at speed_kn = {speed_kn!r} for this "
+                                  f"ship: {message}")
+    u, v, delta = solution
+    return NeutralRudder(math.degrees(delta), float(u), float(v))

@@ -6,7 +6,16 @@ import independent_abs
 import numpy as np
 import pytest
 
-from maneuverlib import cli, modified, pullout_test, reverse_spiral_test, spiral_test, steady_turn_curve, straight_run
+from maneuverlib import (
+                         InputError,
+                         cli,
+                         modified,
+                         pullout_test,
+                         reverse_spiral_test,
+                         spiral_test,
+                         steady_turn_curve,
+                         straight_run,
+)
 from maneuverlib.linear import linear_model, nomoto, stability_index
 from maneuverlib.ship import default_ship_path, load_ship
 from maneuverlib.stability_trials import DEFAULT_SPIRAL_STEPS_DEG
@@ -177,7 +186,7 @@ def test_a_stable_symmetric_ship_pulls_out_to_zero_on_both_sides():
     (lambda: reverse_spiral_test(gain_s=-1), "gain_s"),
 ])
 def test_bad_input_names_the_parameter(call, name):
-    with pytest.raises(ValueError, match=name):
+    with pytest.raises(InputError, match=name):
         call()
 
 

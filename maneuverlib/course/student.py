@@ -32,6 +32,7 @@ import nbformat
 from .._version import __version__
 from ..datafiles import data_dir
 from ..teach.grading import with_hidden_test
+from ..validate import InputError
 from .paths import notebooks_dir as default_notebooks_dir
 from .paths import repository_root
 
@@ -116,7 +117,7 @@ GUARD_IMPORT = ("from maneuverlib.teach import selfcheck\n"
                 "selfcheck.install_cell_guard()  # a cell that needs an unwritten or failed exercise names it")
 
 
-class EditionError(ValueError):
+class EditionError(InputError):
     """Raised when an edition would be written where it must not be (the message says why and what to do)."""
 
 
@@ -133,12 +134,12 @@ def strip_solutions(source):
         stripped = line.strip()
         if stripped == BEGIN:
             if inside:
-                raise ValueError("nested '### BEGIN SOLUTION'")
+                raise EditionError("nested '### BEGIN SOLUTION'")
             inside, hints, indent = True, [], line[: len(line) - len(line.lstrip())]
             continue
         if stripped == END:
             if not inside:
-                raise ValueError("'### END SOLUTION' without a BEGIN")
+                raise EditionError("'### END SOLUTION' without a BEGIN")
             out.append(f"{indent}# YOUR CODE HERE")
             out.extend(hints)
             out.append(f'{indent}raise NotImplementedError("{_hint_sentence(hints)}")')
@@ -150,7 +151,7 @@ def strip_solutions(source):
         else:
             out.append(line)
     if inside:
-        raise ValueError("'### BEGIN SOLUTION' without an END")
+        raise EditionError("'### BEGIN SOLUTION' without an END")
     return "\n".join(out), count
 
 

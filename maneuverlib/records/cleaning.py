@@ -12,6 +12,7 @@ first fix (:mod:`maneuverlib.records.geodesy`).
 """
 import io
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,7 +32,7 @@ MIN_WINDOW_SAMPLES = 7
 MAX_SMOOTH_SAMPLES = 101     # longer windows are applied on a block-averaged copy (cost O(N), not O(N W))
 
 
-class RecordError(ValueError):
+class RecordError(InputError):
     """A trial record that cannot be evaluated; the message says what is wrong and where."""
 
 
@@ -50,12 +51,32 @@ class Record:
     smooth_s: float = float("nan")
 
 
-def read_record(path, max_gap_s=5.0, smooth_s=None):
+def read_record(path: str | os.PathLike[str], max_gap_s: float = 5.0, smooth_s: float | None = None) -> Record:
     """Return a Record read from a CSV trial file (see clean_record).
 
     Raises RecordError with a one-line message for a missing, empty or malformed file, and for a
     path that is a folder, a FIFO or device (never opened), a symlink loop, larger than
     MAX_RECORD_BYTES or not UTF-8 text (a leading BOM is dropped).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The CSV file: ``time_s``, ``lat_deg``/``lon_deg`` or ``north_m``/``east_m``,
+        ``heading_deg``, optional ``rudder_deg`` and ``speed_kn`` (docs/model.md §12).
+    max_gap_s : float, optional
+        Longest dropout in s bridged by interpolation (> 0); default 5.
+    smooth_s : float or None, optional
+        Smoothing window in s; None, the default, takes it from the record's own time scale.
+
+    Returns
+    -------
+    Record
+        The record on a uniform time grid, in local metres, smoothed (and the raw signals).
+
+    Raises
+    ------
+    RecordError
+        With a one-line message naming what is wrong (row and column where it applies).
     """
     try:
         text = read_text(path, "trial record", "a CSV trial record (time_s, heading_deg, ...)", MAX_RECORD_BYTES)

@@ -13,6 +13,7 @@ from .. import validate
 from ..geometry import overshoot_angles, turning_geometry
 from ..results import Mark
 from ..units import knots_to_m_s
+from ..validate import InputError
 from .cleaning import Record, RecordError, read_record
 from .execute import Execute, crossing_time, detect_execute, rudder_levels, value_at
 
@@ -297,7 +298,42 @@ def evaluate_zigzag(record, heading_deg=None, rudder_deg=None, execute_s=None, l
 
 def evaluate(path_or_record, trial, angle_deg=None, execute_s=None, length_m=None):
     """Return the RecordEvaluation of a record (a path or a Record) for trial "circle" or "zigzag";
-    angle_deg is the circle's rudder angle or the zig-zag's angle (rudder = check heading)."""
+    angle_deg is the circle's rudder angle or the zig-zag's angle (rudder = check heading).
+
+    Parameters
+    ----------
+    path_or_record : Record, str or path-like
+        A cleaned Record, or the path of a CSV trial file (read with ``read_record``).
+    trial : {"circle", "zigzag"}
+        The maneuver in the record.
+    angle_deg : float or None, optional
+        The commanded rudder angle in deg (for a zig-zag also the check heading); None, the
+        default, reads it from the record.
+    execute_s : float or None, optional
+        The execute instant in s, inside the record; None, the default, detects it on the rudder.
+    length_m : float or None, optional
+        The ship length in m (> 0), for the plausibility checks of a circle; None skips them.
+
+    Returns
+    -------
+    RecordEvaluation
+        ``metrics`` with the simulator's keys (as ``circle_test`` / ``zigzag_test``) plus
+        ``execute_s``, ``marks``, ``turn_side``, the detected ``execute`` and ``notes``.
+
+    Raises
+    ------
+    RecordError
+        When the record cannot support a metric (the message says why and where).
+    InputError
+        For a trial other than "circle" or "zigzag", or an angle out of range.
+
+    Examples
+    --------
+    >>> from maneuverlib import data_path, evaluate
+    >>> found = evaluate(data_path("trials", "synthetic_circle_35_port.csv"), "circle")
+    >>> found.turn_side
+    'port'
+    """
     if trial not in ("circle", "zigzag"):
         raise validate.InputError(f"trial must be 'circle' or 'zigzag', got {validate.shown(trial)}")
     angle_deg = _angle("angle_deg", angle_deg, MAX_RUDDER_ANGLE_DEG)
@@ -307,7 +343,7 @@ def evaluate(path_or_record, trial, angle_deg=None, execute_s=None, length_m=Non
     if trial == "zigzag":
         return evaluate_zigzag(record, heading_deg=angle_deg, rudder_deg=angle_deg, execute_s=execute_s,
                                length_m=length_m)
-    raise ValueError(f"trial must be 'circle' or 'zigzag', got {trial!r}")
+    raise InputError(f"trial must be 'circle' or 'zigzag', got {trial!r}")
 
 
 def circle_metrics(record, execute_s=None):

@@ -12,6 +12,7 @@ import numpy as np
 from .. import criteria, geometry, maneuvers
 from ..maneuvers import circle_test, zigzag_test
 from ..ship import modified, ship_or_default
+from ..validate import InputError
 from .compare import compare, compare_value
 
 # ---------------------------------------------------------------- Exercise 6: the turning circle
@@ -62,7 +63,7 @@ def _crossing(t, change, angle, start):
     """Return the time at which |change| first reaches angle after the index start (linear interpolation)."""
     k = start + int(np.argmax(np.abs(change[start:]) >= angle))
     if abs(change[k]) < angle:
-        raise ValueError(f"the heading does not change by {angle} deg in the record")
+        raise InputError(f"the heading does not change by {angle} deg in the record")
     a, b = abs(change[k - 1]), abs(change[k])
     return t[k - 1] + (angle - a) / (b - a) * (t[k] - t[k - 1])
 

@@ -20,8 +20,8 @@ from ..ship import DERIVATIVE_NAMES, Derivatives, Ship, modified
 
 PLACEHOLDER = "YOUR CODE HERE"  # the student edition's (and nbgrader's) mark of an unwritten answer
 BLANK = " is not written yet - "  # the verdict on a blank answer: "<name> is not written yet - <hint>."
-FAILED = {}  # exercise name -> the verdict of its latest failed check (the cell guard names it)
-RECORD = {}  # exercise name -> what its check compared with (the graded release's hidden tests store it)
+FAILED: dict = {}  # exercise name -> the verdict of its latest failed check (the cell guard names it)
+RECORD: dict = {}  # exercise name -> what its check compared with (the graded release's hidden tests store it)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -16,7 +16,7 @@ import re
 
 from .compare import BLANK, FAILED, PLACEHOLDER
 
-_PENDING = {}  # cell key -> the message of an exercise cell whose placeholder stopped it
+_PENDING: dict = {}  # cell key -> the message of an exercise cell whose placeholder stopped it
 DEPENDENT = (NameError, KeyError, IndexError, AttributeError, TypeError, ValueError, AssertionError)
 
 
