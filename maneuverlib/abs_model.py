@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import validate
-from .units import MAX_RUDDER_DEG, MAX_SPEED_KN, MIN_SPEED_KN, knots_to_m_s
+from .units import MAX_SPEED_KN, knots_to_m_s
 from .validate import InputError
 
 if TYPE_CHECKING:  # ship.py needs no import of the model at run time
@@ -205,9 +205,11 @@ def accelerations(ship: "Ship", u: float, v: float, r: float, delta: float,
     r : float
         Yaw rate in rad/s, within +-1.
     delta : float
-        Rudder angle in rad, positive to port, within the rudder limit (35 deg).
+        Rudder angle in rad, positive to port; any finite value (the gear stops at 35 deg, but an
+        integrator's trial stages pass that stop when a student's right-hand side calls this).
     u_c : float
-        Command speed in m/s, within the course's range (0.5 to 30 kn).
+        Command speed in m/s, within +- twice the fastest command speed (negative: propeller
+        astern, the model's coefficient sets 3 and 4).
 
     Returns
     -------
@@ -220,13 +222,12 @@ def accelerations(ship: "Ship", u: float, v: float, r: float, delta: float,
         For an input outside its range (the message names it).
     """
     fastest = knots_to_m_s(MAX_SPEED_KN)
-    u_c = validate.in_range("u_c", u_c, knots_to_m_s(MIN_SPEED_KN), fastest, "m/s")
+    u_c = validate.in_range("u_c", u_c, -2 * fastest, 2 * fastest, "m/s")
     u = validate.in_range("u", u, 0.0, 2 * fastest, "m/s")
     if u == 0:
         raise validate.InputError("u must be > 0 (the model is defined for motion ahead only), got 0.0")
     v = validate.in_range("v", v, -2 * fastest, 2 * fastest, "m/s")
     r = validate.in_range("r", r, -1.0, 1.0, "rad/s")
-    limit = math.radians(MAX_RUDDER_DEG)
-    delta = validate.in_range("delta", delta, -limit, limit, "rad")
+    delta = validate.finite("delta", delta)
     state = np.array([u, v, r, 0.0, 0.0, 0.0, delta])
     return tuple(prepare(ship).rhs(0.0, state, u_c, 0.0)[:3])

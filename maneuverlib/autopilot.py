@@ -35,7 +35,7 @@ from .linear import nomoto
 from .results import TrialResult
 from .ship import ship_or_default
 from .sideslip import reference_resistance
-from .simulate import ATOL, RTOL, U_MIN_M_S, Trajectory, _StepOutput
+from .simulate import ATOL, RTOL, U_MIN_M_S, Trajectory, StepOutput
 from .trial_base import environment_setting, initial_state, trial_setup
 from .units import DEFAULT_RUDDER_RATE_DEG_S, KNOT_M_S, knots_to_m_s
 from .wind import wind_loads
@@ -207,7 +207,7 @@ def _sampled_run(model, state0, u_c, gear, dt, duration, command_at, rtol, atol)
             message = solver.step()
             if solver.status == "failed":
                 raise RuntimeError(f"integration failed at t = {solver.t:.2f} s: {message}")
-            interpolants.append(_StepOutput(solver.t_old, solver.t, solver.y_old, solver.K.copy()))
+            interpolants.append(StepOutput(solver.t_old, solver.t, solver.y_old, solver.K.copy()))
             ts.append(solver.t)
             if solver.y[0] <= U_MIN_M_S:
                 raise ModelValidityError(

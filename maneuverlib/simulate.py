@@ -133,7 +133,7 @@ def _root(fn, dense, t_old, t):
     return brentq(lambda s: fn(s, dense(s)), t_old, t, xtol=4 * _EPS, rtol=4 * _EPS)
 
 
-class _StepOutput(DenseOutput):
+class StepOutput(DenseOutput):
     """The dense output of one RK45 step - scipy's quartic interpolant of the step, evaluated as
     scipy's RkDenseOutput does - built the first time it is evaluated: most steps of a trial never
     are (its metrics come from events and the last state), and building each one cost about a
@@ -196,7 +196,7 @@ def _integrate(model, t0, state0, t_end, args, watch, terminal, rtol, atol, max_
         if solver.status == "failed":
             raise RuntimeError(f"integration failed at t = {solver.t:.2f} s: {message}")
         t_old, t, state = solver.t_old, solver.t, solver.y
-        dense = _StepOutput(t_old, t, solver.y_old, solver.K.copy())
+        dense = StepOutput(t_old, t, solver.y_old, solver.K.copy())
         interpolants.append(dense)
         g_new = [fn(t, state) for fn, _ in events]
         active = [i for i, (a, b, (_, d)) in enumerate(zip(g, g_new, events)) if _found(a, b, d)]

@@ -268,8 +268,8 @@ def test_cli_ship_fifo_does_not_hang(capsys, tmp_path):
     ({"u": 0.0}, "u must be > 0 (the model is defined for motion ahead only), got 0.0"),
     ({"v": float("nan")}, "v must be a finite number between -30.8667 and 30.8667 m/s, got nan"),
     ({"r": 2.0}, "r must be between -1 and 1 rad/s, got 2.0"),
-    ({"delta": 35.0}, "delta must be between -0.610865 and 0.610865 rad, got 35.0"),
-    ({"u_c": 0.0}, "u_c must be between 0.257222 and 15.4333 m/s, got 0.0"),
+    ({"delta": float("inf")}, "delta must be a finite number, got inf"),
+    ({"u_c": 1e200}, "u_c must be between -30.8667 and 30.8667 m/s, got 1e+200"),
 ])
 def test_accelerations_refuse_states_outside_the_model(kwargs, message):
     state = {"u": 7.0, "v": 0.1, "r": 0.001, "delta": 0.1, "u_c": 7.7, **kwargs}

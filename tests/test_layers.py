@@ -94,19 +94,10 @@ def test_no_module_imports_a_higher_layer():
     assert upward == []
 
 
-# Being made public by their owners' issues (22: the self-check engine; 25: the widget helpers).
-PENDING = {
-    (f"maneuverlib.teach.{module}", f"maneuverlib.teach.explorers.{name}")
-    for module in ("stability_explorer", "autopilot_explorer")
-    for name in ("_checkbox", "_KeptLines", "_legend_above", "_number", "_slider")}
-# The autopilot (issue 28) steps the integrator itself with simulate's private step output.
-PENDING.add(("maneuverlib.autopilot", "maneuverlib.simulate._StepOutput"))
-
-
 def test_no_module_imports_another_modules_private_name():
     private = {(m, f"{t}.{n}") for m in MODULES for t, n in imports(m)
                if n and n.startswith("_") and not n.startswith("__") and t != m}
-    assert private - PENDING == set()
+    assert private == set()
 
 
 def test_no_module_reads_a_private_attribute_of_another_module():
