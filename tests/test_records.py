@@ -29,7 +29,23 @@ def test_shipped_samples_are_labelled_synthetic_and_reproducible(tmp_path):
         assert shipped.startswith("# SYNTHETIC")
         record, header, _ = make()
         synthetic.write(tmp_path / name, record, header)
-        assert (tmp_path / name).read_text() == shipped
+        assert_same_to_the_last_digit((tmp_path / name).read_text(), shipped, name)
+
+
+def assert_same_to_the_last_digit(made, shipped, name):
+    """The regenerated record equals the shipped one, every line and field, except that a printed
+    number may differ by one unit in its last digit (another CPU's BLAS sums in another order)."""
+    made_lines, shipped_lines = made.splitlines(), shipped.splitlines()
+    assert len(made_lines) == len(shipped_lines), name
+    for row, (a, b) in enumerate(zip(made_lines, shipped_lines)):
+        if a == b:
+            continue
+        fields_a, fields_b = a.split(","), b.split(",")
+        assert len(fields_a) == len(fields_b) and not b.startswith("#"), f"{name} line {row + 1}: {a!r} != {b!r}"
+        for x, y in zip(fields_a, fields_b):
+            if x != y:
+                decimals = len(y.partition(".")[2])
+                assert abs(float(x) - float(y)) <= 1.01 * 10.0 ** -decimals, f"{name} line {row + 1}: {x} != {y}"
 
 
 def test_circle_metrics_recovered_from_the_noisy_record(circle):
