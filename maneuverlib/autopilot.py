@@ -35,7 +35,7 @@ from .linear import nomoto
 from .results import TrialResult
 from .ship import ship_or_default
 from .sideslip import reference_resistance
-from .simulate import ATOL, RTOL, U_MIN_M_S, Trajectory, StepOutput
+from .simulate import ATOL, RTOL, U_MIN_M_S, StepOutput, Trajectory
 from .trial_base import environment_setting, initial_state, trial_setup
 from .units import DEFAULT_RUDDER_RATE_DEG_S, KNOT_M_S, knots_to_m_s
 from .wind import wind_loads

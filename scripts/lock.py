@@ -35,21 +35,24 @@ def canonical(name):
     return re.sub(r"[-_.]+", "-", name).lower()
 
 
-def runtime_closure(project=PROJECT):
-    """Return the canonical names of the distributions the project needs without extras (itself excluded)."""
+def runtime_closure(project=PROJECT, extras=("lab",)):
+    """Return the canonical names of the distributions the project needs with the Lab (itself excluded)."""
     env = default_environment()
-    seen, todo = set(), [project]
+    seen, todo = set(), [(project, tuple(extras))]
     while todo:
-        dist = metadata.distribution(todo.pop())
-        for text in dist.requires or []:
+        name, wanted = todo.pop()
+        for text in metadata.distribution(name).requires or []:
             req = Requirement(text)
-            if req.marker and not req.marker.evaluate({**env, "extra": ""}):
+            # A requirement applies without extras, or under one of the extras asked of this distribution.
+            if req.marker and not any(req.marker.evaluate({**env, "extra": e}) for e in ("", *wanted)):
                 continue
-            name = canonical(req.name)
-            if name not in seen:
-                seen.add(name)
-                todo.append(req.name)
-    return seen
+            key = (canonical(req.name), tuple(sorted(req.extras)))
+            if key[0] == canonical(project):
+                todo.append((req.name, tuple(req.extras)))
+            elif key not in seen:
+                seen.add(key)
+                todo.append((req.name, tuple(req.extras)))
+    return {name for name, _ in seen}
 
 
 def frozen():

@@ -232,7 +232,7 @@ def _is_nbgrader_source(folder):
 
 
 def _check_target(out_dir, sources_dir, names, force, kind="edition"):
-    """Raise EditionError unless writing the files names (a student edition, or kind='nbgrader') into out_dir is safe."""
+    """Raise EditionError unless writing names (an edition, or kind="nbgrader") into out_dir is safe."""
     out = Path(out_dir).resolve()
     root, protected = _protected_folders(sources_dir)
     if out == root or (root / "pyproject.toml").is_file() and root.is_relative_to(out):
