@@ -62,9 +62,9 @@ def test_dashboard_starts_warm_fits_follows_the_sliders_and_cleans_up(dashboard,
         page.locator(".maneuver-explorer img.explorer-plot").first.wait_for(state="visible", timeout=120_000)
         first_view_s = time.perf_counter() - started
         print(f"\ndashboard: first explorer {first_view_s:.2f} s after navigation (load average {load:.1f})")
-        # 3 s on CI and on a machine with a core to spare; on a shared machine loaded beyond its cores
-        # (this course's: 2 cores, 8 engineers) the bar grows with the load per core, and says so.
-        limit = FIRST_VIEW_S if os.environ.get("CI") else FIRST_VIEW_S * max(1.0, load / os.cpu_count())
+        # 3 s on a machine with a core to spare; where it is loaded beyond its cores (CI runs the
+        # suite's other worker beside this test) the bar grows with the load per core, and says so.
+        limit = FIRST_VIEW_S * max(1.0, load / os.cpu_count())
         assert first_view_s <= limit, (f"first explorer after {first_view_s:.2f} s, limit {limit:.1f} s "
                                        f"(load average {load:.1f} on {os.cpu_count()} cores)")
         bar = page.locator(".maneuver-tabs .lm-TabBar, .maneuver-tabs .p-TabBar").first
