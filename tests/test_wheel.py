@@ -117,7 +117,7 @@ def test_help_points_to_no_file_a_wheel_lacks(installed):
 
 def test_the_readmes_command_line_examples_run_from_the_wheel(installed):
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    block = readme.split("Help on the command line:", 1)[1].split("```bash", 1)[1].split("```", 1)[0]
+    block = readme.split("## The library and the command line", 1)[1].split("```bash", 1)[1].split("```", 1)[0]
     commands = [shlex.split(line.split("#")[0]) for line in block.splitlines() if line.strip()]
     assert len(commands) >= 5 and any("evaluate" in c for c in commands)
     for command in commands:

@@ -8,7 +8,7 @@ Everything lives in one folder (default ``build/hub``)::
     exchange/    nbgrader's exchange: releases, submissions, feedback
     config/      the students' Jupyter config: nbgrader's exchange, their id, the assignment list
     home/NAME/   each user's folder (SimpleLocalProcessSpawner: every server runs as this OS user)
-    jupyterhub_config.py, passwords.txt, jupyterhub.sqlite, jupyterhub.log
+    jupyterhub_config.py, the passwords file, jupyterhub.sqlite, jupyterhub.log
 
 Students log in with the class password and land on the course map; the instructor logs in with the
 admin password and lands on nbgrader's formgrader in the course folder. SimpleLocalProcessSpawner
