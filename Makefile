@@ -37,8 +37,11 @@ $(TEST_STAMP): pyproject.toml constraints.txt | $(PY)
 lab: runtime
 	@$(PY) -m maneuverlib.course.lab --port $(PORT)
 
+# The fuzz suite runs in a process of its own: two of its properties fail when it shares a worker
+# with the other test files (they pass alone) - a leak of state between tests not yet found.
 test: venv
-	$(PY) -m pytest $(PYTEST_ARGS)
+	$(PY) -m pytest $(PYTEST_ARGS) --ignore=tests/test_fuzz.py
+	$(PY) -m pytest -q tests/test_fuzz.py
 
 # The quick tier (CONTRIBUTING, "Running tests"): the library's unit tests, lint, types and the short
 # lesson 01 - everything not marked slow or browser - in one process, in about 30 s.
