@@ -9,6 +9,9 @@ warm and clean.
 - Clean: a closed or reloaded page asks Voila to shut its kernel down (its ``beforeunload`` beacon;
   the beacon carries no XSRF cookie, Voila sets none, so the check is off on this loopback-only,
   comm-only server), and a kernel left without a page is culled after :data:`CULL_IDLE_S` anyway.
+  A pre-heated kernel may have sat idle for minutes when a page takes it, and the page needs a few
+  seconds to connect: the culler counts its idle time from the moment it left the pool
+  (:mod:`maneuverlib.course.voila_kernels`), so it never shuts a kernel down under a connecting page.
 - Quiet: the dashboard is signed as trusted in a signature store of its own (no "not trusted" per
   page) and the kernels' channels are encrypted with CurveZMQ (no "TCP without encryption").
 """
@@ -74,6 +77,8 @@ def voila_command(notebook, port, root, pool_size=POOL_SIZE):
             "--preheat_kernel=True", f"--pool_size={pool_size}",
             f"--MappingKernelManager.cull_idle_timeout={CULL_IDLE_S}",
             f"--MappingKernelManager.cull_interval={CULL_INTERVAL_S}",
+            "--VoilaConfiguration.multi_kernel_manager_class="
+            "maneuverlib.course.voila_kernels.PageKernelManager",
             "--KernelManager.transport_encryption=auto",
             "--Voila.tornado_settings=disable_check_xsrf=True",
             *notary_options(root)]
