@@ -266,6 +266,11 @@ def _vlcc_rhs(psi_kind="", swap=False):
     return f
 
 
+def reference_vlcc_rhs(t, state, ship, u_c, delta):
+    """Return the library's time derivative of state = [u, v, r, x0, y0, psi] (in place of a failed vlcc_rhs)."""
+    return _vlcc_rhs()(t, state, ship, u_c, delta)
+
+
 def vlcc_rhs(student):
     """Check a student's vlcc_rhs(t, [u, v, r, x0, y0, psi], ship, u_c, delta) -> its time derivative."""
     mistakes = [

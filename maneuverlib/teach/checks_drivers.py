@@ -79,7 +79,8 @@ def _run_driver(name, student, calls, names, references, variants, atol):
             return failed(name, f"{name}({', '.join(f'{k}={v}' for k, v in kwargs.items())}) raised "
                                 f"{type(error).__name__}: {error}")
     if all(np.allclose(g, e, rtol=1e-4, atol=atol) for g, e in zip(got, expected)):
-        return passed(name, f"{name}: your marks agree with the library's trial in all {len(calls)} runs. Well done!")
+        return passed(name, f"{name}: your marks agree with the library's trial in all {len(calls)} runs. Well done!",
+                      student)
     for description, variant in variants:
         try:
             if all(np.allclose(g, variant(kwargs), rtol=1e-4, atol=atol) for g, kwargs in zip(got, calls)):

@@ -22,6 +22,7 @@ PLACEHOLDER = "YOUR CODE HERE"  # the student edition's (and nbgrader's) mark of
 BLANK = " is not written yet - "  # the verdict on a blank answer: "<name> is not written yet - <hint>."
 FAILED: dict = {}  # exercise name -> the verdict of its latest failed check (the cell guard names it)
 RECORD: dict = {}  # exercise name -> what its check compared with (the graded release's hidden tests store it)
+PASSED: dict = {}  # exercise name -> the answer (function) that passed its latest check
 
 
 @dataclasses.dataclass(frozen=True)
@@ -39,9 +40,11 @@ class CheckResult:
         return self.message
 
 
-def passed(name, message):
+def passed(name, message, answer=None):
     """Return a passed CheckResult for exercise name, printing its message (a failed one is shown by the assert)."""
     FAILED.pop(name, None)
+    if answer is not None:
+        PASSED[name] = answer
     print("✓ " + message)
     return CheckResult(True, message)
 
@@ -49,7 +52,18 @@ def passed(name, message):
 def failed(name, message, mistake=""):
     """Return a failed CheckResult for exercise name, remembered for the cells that depend on it."""
     FAILED[name] = message
+    PASSED.pop(name, None)
     return CheckResult(False, message, mistake)
+
+
+def own_or_reference(name, reference):
+    """Return the student's answer name if it passed its check (else reference), printing one line saying which."""
+    answer = PASSED.get(name)
+    if answer is not None:
+        print(f"The runs below use your {name} (it passed its check).")
+        return answer
+    print(f"The runs below use the library's reference in place of your {name}: it has not passed its check yet.")
+    return reference
 
 
 # ---------------------------------------------------------------- blank and delegated answers
@@ -249,7 +263,7 @@ def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, des
     RECORD[name] = ("function", cases, expected, rtol, atol, prefixes(modules))
     bad = [k for k, (a, b) in enumerate(zip(got, expected)) if not same([a], [b], rtol, atol)]
     if not bad:
-        return passed(name, f"{name}: matches the reference at all {len(cases)} test states. Well done!")
+        return passed(name, f"{name}: matches the reference at all {len(cases)} test states. Well done!", student)
     for description, wrong in mistakes:
         try:
             wrong_out = evaluate(wrong, cases)

@@ -13,7 +13,16 @@ group of exercises; :func:`install_cell_guard` (:mod:`~maneuverlib.teach.guard`)
 student edition's first cell, never on import.
 """
 from .autopilot_check import heading_pid_check
-from .checks_abs import abs_eom, surge_rhs, sway_rhs, vlcc_rhs, yaw_rate_after_1000_s, yaw_rate_with_half_nv, yaw_rhs
+from .checks_abs import (
+                         abs_eom,
+                         reference_vlcc_rhs,
+                         surge_rhs,
+                         sway_rhs,
+                         vlcc_rhs,
+                         yaw_rate_after_1000_s,
+                         yaw_rate_with_half_nv,
+                         yaw_rhs,
+)
 from .checks_basics import (
                             ball_path_rhs,
                             drop_from_30_m,
@@ -37,7 +46,7 @@ from .checks_trials import (
                             turning_distances,
                             zigzag_extremes,
 )
-from .compare import PLACEHOLDER, CheckResult
+from .compare import PLACEHOLDER, CheckResult, own_or_reference
 from .guard import install_cell_guard
 from .stability_check import is_steady_check
 
@@ -54,5 +63,5 @@ CHECKS = {
 }
 
 __all__ = ["CHECKS", "PLACEHOLDER", "CheckResult", "install_cell_guard", "overshoots_from_history",
-           "reference_circle_run", "reference_zigzag_run", "turning_distances", "zigzag_extremes"] + sorted(
+           "own_or_reference", "reference_circle_run", "reference_vlcc_rhs", "reference_zigzag_run", "turning_distances", "zigzag_extremes"] + sorted(
     {f.__name__ for checks in CHECKS.values() for f in checks})
