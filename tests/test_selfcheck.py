@@ -235,7 +235,7 @@ def test_the_checks_catalogue_lists_every_check():
     for number, checks in check.CHECKS.items():
         (path,) = root.glob(f"{number}_*.ipynb")
         text = path.read_text(encoding="utf-8")
-        used = set(re.findall(r"(?:selfcheck|stability_check|autopilot_check)\.(\w+)\(", text))
+        used = set(re.findall(r"(?:selfcheck|stability_check|autopilot_check)\.(\w+)\(", text)) - {"own_or_reference"}
         assert used == {f.__name__ for f in checks}, path.name
 
 

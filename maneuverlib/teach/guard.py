@@ -3,20 +3,27 @@
 :func:`install_cell_guard` (called explicitly, by the edition's first code cell) changes how IPython
 shows an error:
 
-- a cell that fails because an exercise above is blank or failed its check (a ``NameError``,
-  ``KeyError``, ``IndexError``, ``AttributeError``, ``TypeError``, ``ValueError`` or an empty
-  ``AssertionError``) ends with one line naming that exercise;
+- a cell that fails because an exercise above is blank, failed its check or raised an error of its own
+  (a ``NameError``, ``KeyError``, ``IndexError``, ``AttributeError``, ``TypeError``, ``ValueError``
+  or an empty ``AssertionError``) ends with one line naming that exercise;
+- so does a cell whose error comes from inside a function an exercise cell above defined, or which
+  uses an exercise's answer that has not passed a check (one without a check of its own): its
+  traceback (the notebook's frames) is kept, and its last line names the exercise;
 - a failed check (an ``AssertionError`` carrying a verdict, or a hidden test's message) shows that
   one line alone;
 - every other traceback keeps only the frames of the notebook's own cells: no line of the library's
   source and no path of the machine appears (in the notebook nor in nbgrader's feedback).
 """
 import ast
+import linecache
 import re
 
-from .compare import BLANK, FAILED, PLACEHOLDER
+from .compare import BLANK, FAILED, PASSED, PLACEHOLDER
 
 _PENDING: dict = {}  # cell key -> the message of an exercise cell whose placeholder stopped it
+_BROKEN: dict = {}  # cell key -> (its names, the sentence naming) an exercise cell that stopped with an error of its own
+EXERCISES: dict = {}  # cell key -> the names an exercise cell (one with HINT lines) defines
+HINT_MARK = "# HINT:"  # the edition keeps an exercise's hints: they mark its cell
 DEPENDENT = (NameError, KeyError, IndexError, AttributeError, TypeError, ValueError, AssertionError)
 
 
@@ -37,10 +44,17 @@ def blocking():
     if _PENDING:
         message = next(reversed(_PENDING.values()))
         return "an exercise cell above is not written yet" + (f" - {message}" if message else "")
+    if _BROKEN:
+        return next(reversed(_BROKEN.values()))[1]
     if FAILED:
         name, verdict = next(reversed(FAILED.items()))
         return f"the check of {name} failed - fix {name} first ({verdict})"
     return ""
+
+
+def _what(error):
+    """Return 'Type: message' of error (its type alone when it has no message)."""
+    return f"{type(error).__name__}: {error}" if str(error) else type(error).__name__
 
 
 def dependent_message(error):
@@ -50,8 +64,53 @@ def dependent_message(error):
         return ""
     if isinstance(error, AssertionError) and str(error) and str(error) in FAILED.values():
         return ""  # the failed check itself: its verdict is the message
-    what = f"{type(error).__name__}: {error}" if str(error) else type(error).__name__
-    return f"{what} - this cell needs an exercise above: {reason}"
+    return f"{_what(error)} - this cell needs an exercise above: {reason}"
+
+
+def exercise_names():
+    """Return the names the exercise cells run so far define, latest cell last."""
+    return [name for names in EXERCISES.values() for name in names]
+
+
+def suspect_message(shell, error, tb):
+    """Return the last line of a cell whose error points at an exercise's answer ('' if none does).
+
+    The answer is the exercise function the error was raised in (a frame of an earlier cell), else
+    an exercise's name the failing cell uses that has not passed a check.
+    """
+    cells = [t.tb_frame.f_code for t in _frames(tb) if _is_cell(shell, t.tb_frame.f_code.co_filename)]
+    if not isinstance(error, DEPENDENT) or not cells:
+        return ""
+    known = exercise_names()
+    inner = [code.co_name for code in cells if code.co_filename != cells[0].co_filename]
+    raised_in = [name for name in inner if name in known]
+    if raised_in:
+        name = raised_in[-1]
+        return (f"{_what(error)} - raised inside your {name}, an exercise above: fix {name} and run its cell "
+                f"again")
+    used = set(cells[0].co_names) | used_names("".join(linecache.getlines(cells[0].co_filename)))
+    suspects = [name for name in known if name in used and name not in PASSED]
+    if suspects:
+        names = ", ".join(dict.fromkeys(suspects))
+        return (f"{_what(error)} - this cell uses your {names} (an exercise above, not checked on its own): "
+                f"fix {names} and run its cell again")
+    return ""
+
+
+def used_names(source):
+    """Return the names a cell's source reads (IPython runs a cell statement by statement: one code
+    object does not hold them all)."""
+    try:
+        return {n.id for n in ast.walk(ast.parse(source)) if isinstance(n, ast.Name)}
+    except SyntaxError:
+        return set()
+
+
+def _frames(tb):
+    """Yield the traceback entries of tb, outermost first."""
+    while tb is not None:
+        yield tb
+        tb = tb.tb_next
 
 
 def _cell_frames(shell, tb):
@@ -85,7 +144,12 @@ def _strip(shell, error, seen=None):
 def _show(shell, etype, value, tb, tb_offset=None):
     """IPython's custom exception handler: show the error as the module's docstring says; return its lines."""
     line = dependent_message(value)
-    if line:
+    suspect = "" if line else suspect_message(shell, value, tb)
+    if suspect:
+        _strip(shell, value)
+        stb = shell.InteractiveTB.structured_traceback(etype, value, value.__traceback__, tb_offset=tb_offset)
+        stb = [*stb, suspect]
+    elif line:
         stb, etype, value = [f"NotImplementedError: {line}"], NotImplementedError, NotImplementedError(line)
     elif isinstance(value, AssertionError) and str(value):  # a verdict, or a graded test's message: one line
         if BLANK in str(value):  # the check of a blank answer: it stops as the placeholder would
@@ -98,15 +162,46 @@ def _show(shell, etype, value, tb, tb_offset=None):
     return stb
 
 
+def defined_names(source):
+    """Return the names a cell's source defines at its top level (functions, classes, assignments)."""
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:
+        return []
+    names = []
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+            names.append(node.name)
+        elif isinstance(node, ast.Assign | ast.AnnAssign | ast.AugAssign):
+            for target in node.targets if isinstance(node, ast.Assign) else [node.target]:
+                names += [n.id for n in ast.walk(target) if isinstance(n, ast.Name)]
+    return list(dict.fromkeys(names))
+
+
 def _record_placeholder(result):
-    """post_run_cell hook: remember exercise cells stopped by their placeholder, forget them once they run."""
+    """post_run_cell hook: remember the exercise cells (what they define, whether their placeholder or an
+    error of their own stopped them); forget a stop once the cell runs."""
     info = getattr(result, "info", None)
     raw = getattr(info, "raw_cell", "") or ""
     key = getattr(info, "cell_id", None) or raw
-    if isinstance(result.error_in_exec, NotImplementedError) and PLACEHOLDER in raw:
+    error = result.error_in_exec
+    exercise = PLACEHOLDER in raw or HINT_MARK in raw
+    if exercise:
+        EXERCISES.pop(key, None)
+        EXERCISES[key] = defined_names(raw)
+    _BROKEN.pop(key, None)
+    if isinstance(error, NotImplementedError) and PLACEHOLDER in raw:
         _PENDING[key] = placeholder_message(raw)
-    elif result.error_in_exec is None:
+    elif error is None:
         _PENDING.pop(key, None)
+        for other, (names, _) in list(_BROKEN.items()):  # the same exercise, rewritten (a cell without an id)
+            if exercise and set(names) & set(EXERCISES[key]):
+                del _BROKEN[other]
+    elif exercise and not isinstance(error, NotImplementedError | AssertionError) and EXERCISES[key]:
+        names = ", ".join(EXERCISES[key])
+        _PENDING.pop(key, None)
+        _BROKEN[key] = (EXERCISES[key], f"the exercise cell that defines {names} stopped with {_what(error)} - "
+                                        f"fix that cell and run it again")
 
 
 def install_cell_guard(shell=None):
