@@ -78,3 +78,10 @@ def test_a_value_read_from_an_unchecked_exercise_in_the_cell_itself_names_it(she
     shell.run_cell(METRICS, store_history=True)
     line = last_line(shell, 'table = my_metrics({"advance": 3.0})["advance_m"]', capsys)
     assert line.startswith("TypeError: 'float' object is not subscriptable - this cell uses your my_metrics")
+
+
+def test_a_checks_verdict_is_shown_alone_even_in_a_cell_using_an_unchecked_exercise(shell, capsys):
+    shell.run_cell(METRICS, store_history=True)
+    line = last_line(shell, 'assert my_metrics({"advance": 3.0}) == 4.0, "my_metrics: looks like a mistake."',
+                     capsys)
+    assert line == "AssertionError: my_metrics: looks like a mistake."

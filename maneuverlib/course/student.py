@@ -46,7 +46,7 @@ ANSWER_TAG = "solution"
 NBGRADER_MARKER = "nbgrader source"     # the first words of the marker file of an nbgrader source folder
 COURSE_MAP = "00_course.ipynb"
 WHEEL = f"maneuverlib-{__version__}-py3-none-any.whl"
-CHECK = re.compile(r"\bselfcheck\.\w+\(")
+CHECK = re.compile(r"\bselfcheck\.(?!own_or_reference\()\w+\(")  # a check (not the choice of simulator)
 EXPLORER = "maneuverlib.teach.explorers"
 
 EDITION_NOTE = """\

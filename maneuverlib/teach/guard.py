@@ -79,8 +79,8 @@ def suspect_message(shell, error, tb):
     an exercise's name the failing cell uses that has not passed a check.
     """
     cells = [t.tb_frame.f_code for t in _frames(tb) if _is_cell(shell, t.tb_frame.f_code.co_filename)]
-    if not isinstance(error, DEPENDENT) or not cells:
-        return ""
+    if not isinstance(error, DEPENDENT) or not cells or (isinstance(error, AssertionError) and str(error)):
+        return ""  # an assertion with a message is a check's verdict: shown as it is
     known = exercise_names()
     inner = [code.co_name for code in cells if code.co_filename != cells[0].co_filename]
     raised_in = [name for name in inner if name in known]
