@@ -10,7 +10,8 @@ from maneuverlib.teach import compare, guard
 
 @pytest.fixture
 def shell():
-    for registry in (guard._PENDING, guard._BROKEN, guard.EXERCISES, compare.FAILED, compare.PASSED):
+    for registry in (guard._PENDING, guard._BROKEN, guard.EXERCISES, guard.BLAME, guard._SHOWN, compare.FAILED,
+                     compare.PASSED):
         registry.clear()
     sh = InteractiveShell.instance()
     guard.install_cell_guard(sh)
@@ -63,7 +64,7 @@ def test_a_blank_exercise_still_stops_later_cells_with_its_hint(shell, capsys):
                    store_history=True)
     assert last_line(shell, "y = f(2) + 1", capsys) == "NotImplementedError: return twice x"
     line = last_line(shell, "print(y)", capsys)
-    assert line.startswith("NotImplementedError: NameError: name 'y' is not defined - this cell needs an exercise above")
+    assert line.startswith("NotImplementedError: NameError: name 'y' is not defined - this cell needs an exercise")
     assert "return twice x" in line
 
 
@@ -85,3 +86,11 @@ def test_a_checks_verdict_is_shown_alone_even_in_a_cell_using_an_unchecked_exerc
     line = last_line(shell, 'assert my_metrics({"advance": 3.0}) == 4.0, "my_metrics: looks like a mistake."',
                      capsys)
     assert line == "AssertionError: my_metrics: looks like a mistake."
+
+
+def test_a_name_a_failed_cell_could_not_make_is_put_down_to_the_exercise_behind_it(shell, capsys):
+    shell.run_cell(METRICS, store_history=True)
+    last_line(shell, 'table = my_metrics({"advance": 3.0})["advance_m"]', capsys)
+    line = last_line(shell, "print(table)", capsys)
+    assert line.startswith("NameError: name 'table' is not defined - this cell needs table")
+    assert "because of your my_metrics: fix my_metrics" in line

@@ -40,6 +40,11 @@ def _with(notebook, defines, old, new, count=1, needs=()):
 
 
 NB04, NB01, NB06 = "04_nonlinear_abs_model.ipynb", "01_free_fall.ipynb", "06_circle_test.ipynb"
+M1 = "m1_full_scale_trial.ipynb"
+M1_RETURN = "return advance, turn * across_90, turn * along_across(crossing(180.0))[1]"
+M1_CROSSING = "return t[k - 1] + (t[k] - t[k - 1]) * a / (a - b)"
+M1_ROTATION = "return dx * math.cos(psi) + dy * math.sin(psi), -dx * math.sin(psi) + dy * math.cos(psi)"
+M1_EXECUTE = "x_e, y_e = np.interp(execute_s, t, x), np.interp(execute_s, t, y)"
 PRIMES = ((NB04, "primes"),)
 RHS = PRIMES + ((NB04, "surge_rhs"), (NB04, "sway_rhs"), (NB04, "yaw_rhs"))
 D = "    vp, rp, eta, e = primes(u, v, r, ship, u_c)\n"
@@ -82,6 +87,21 @@ MISTAKES = {
     "straight-line distance": (selfcheck.tactical_diameter, (NB06, "tactical_diameter", ACROSS,
                                                              "return math.hypot(x_180 - x_e, y_180 - y_e)", 1, ()),
                                "straight-line distance"),
+    # M1: the turning distances from a cleaned record
+    "M1 signed distances": (selfcheck.record_turning, (M1, "record_turning", M1_RETURN,
+                                                        "return advance, across_90, along_across(crossing(180.0))[1]",
+                                                        1, ()), "signed distances"),
+    "M1 not interpolated": (selfcheck.record_turning, (M1, "record_turning", M1_CROSSING, "return t[k]", 1, ()),
+                            "first sample past 90 and 180"),
+    "M1 from the first sample": (selfcheck.record_turning, (M1, "record_turning", M1_EXECUTE, "x_e, y_e = x[0], y[0]",
+                                                             1, ()), "first sample of the record"),
+    "M1 not rotated": (selfcheck.record_turning, (M1, "record_turning", M1_ROTATION, "return dx, dy", 1, ()),
+                       "not rotated"),
+    "M1 heading in degrees": (selfcheck.record_turning, (M1, "record_turning", "psi = math.radians(approach_deg)",
+                                                          "psi = approach_deg", 1, ()), "used in degrees"),
+    "M1 tactical diameter at 90 deg": (selfcheck.record_turning, (M1, "record_turning", "along_across(crossing(180.0))",
+                                                                   "along_across(crossing(90.0))", 1, ()),
+                                       "read at 90 deg"),
 }
 
 
@@ -95,6 +115,7 @@ def test_an_injected_mistake_fails_its_check_with_a_verdict_naming_it(name):
 
 
 def test_the_exercise_cells_as_written_pass_their_checks():
+    assert selfcheck.record_turning(_with(M1, "record_turning", "", ""))
     assert selfcheck.sway_rhs(_with(NB04, "sway_rhs", "", "", needs=PRIMES))
     assert selfcheck.surge_rhs(_with(NB04, "surge_rhs", "", "", needs=PRIMES))
 

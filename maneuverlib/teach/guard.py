@@ -21,8 +21,10 @@ import re
 from .compare import BLANK, FAILED, PASSED, PLACEHOLDER
 
 _PENDING: dict = {}  # cell key -> the message of an exercise cell whose placeholder stopped it
-_BROKEN: dict = {}  # cell key -> (its names, the sentence naming) an exercise cell that stopped with an error of its own
+_BROKEN: dict = {}  # cell key -> (its names, a sentence naming it): exercise cells stopped by an error of their own
 EXERCISES: dict = {}  # cell key -> the names an exercise cell (one with HINT lines) defines
+BLAME: dict = {}  # name -> the exercise whose answer stopped the cell that was to define it
+_SHOWN: dict = {}  # "blame" -> the exercise the error being shown was put down to (read by the post-run hook)
 HINT_MARK = "# HINT:"  # the edition keeps an exercise's hints: they mark its cell
 DEPENDENT = (NameError, KeyError, IndexError, AttributeError, TypeError, ValueError, AssertionError)
 
@@ -86,14 +88,22 @@ def suspect_message(shell, error, tb):
     raised_in = [name for name in inner if name in known]
     if raised_in:
         name = raised_in[-1]
+        _SHOWN["blame"] = name
         return (f"{_what(error)} - raised inside your {name}, an exercise above: fix {name} and run its cell "
                 f"again")
     used = set(cells[0].co_names) | used_names("".join(linecache.getlines(cells[0].co_filename)))
     suspects = [name for name in known if name in used and name not in PASSED]
     if suspects:
         names = ", ".join(dict.fromkeys(suspects))
+        _SHOWN["blame"] = names
         return (f"{_what(error)} - this cell uses your {names} (an exercise above, not checked on its own): "
                 f"fix {names} and run its cell again")
+    missing = [name for name in used if name in BLAME]
+    if missing:
+        name = sorted(missing)[0]
+        _SHOWN["blame"] = BLAME[name]
+        return (f"{_what(error)} - this cell needs {name}, which a cell above could not make because of your "
+                f"{BLAME[name]}: fix {BLAME[name]} and run the cells from there again")
     return ""
 
 
@@ -190,6 +200,12 @@ def _record_placeholder(result):
         EXERCISES.pop(key, None)
         EXERCISES[key] = defined_names(raw)
     _BROKEN.pop(key, None)
+    blame = _SHOWN.pop("blame", None)
+    for name in defined_names(raw) if not exercise else ():
+        if error is None:
+            BLAME.pop(name, None)
+        elif blame:
+            BLAME[name] = blame
     if isinstance(error, NotImplementedError) and PLACEHOLDER in raw:
         _PENDING[key] = placeholder_message(raw)
     elif error is None:

@@ -24,27 +24,28 @@ from .checks_abs import (
                          yaw_rhs,
 )
 from .checks_basics import (
-                            ball_path_rhs,
-                            drop_from_30_m,
-                            free_fall_rhs,
-                            half_drag_recovery,
-                            path_drag,
-                            path_drag_ratio,
-                            penalty_at_10_kn,
-                            stability_index,
-                            stability_with_weaker_nv,
+                         ball_path_rhs,
+                         drop_from_30_m,
+                         free_fall_rhs,
+                         half_drag_recovery,
+                         path_drag,
+                         path_drag_ratio,
+                         penalty_at_10_kn,
+                         stability_index,
+                         stability_with_weaker_nv,
 )
 from .checks_drivers import circle_run, reference_circle_run, reference_zigzag_run, rudder_rate, zigzag_run
+from .checks_records import record_turning
 from .checks_trials import (
-                            advance_and_transfer,
-                            first_overshoot_limit,
-                            first_overshoot_stable_ship,
-                            overshoots,
-                            overshoots_from_history,
-                            tactical_diameter,
-                            tactical_diameter_at_20_deg,
-                            turning_distances,
-                            zigzag_extremes,
+                         advance_and_transfer,
+                         first_overshoot_limit,
+                         first_overshoot_stable_ship,
+                         overshoots,
+                         overshoots_from_history,
+                         tactical_diameter,
+                         tactical_diameter_at_20_deg,
+                         turning_distances,
+                         zigzag_extremes,
 )
 from .compare import PLACEHOLDER, CheckResult, own_or_reference
 from .guard import install_cell_guard
@@ -60,8 +61,10 @@ CHECKS = {
     "07": [first_overshoot_limit, overshoots, zigzag_run, first_overshoot_stable_ship],
     "08": [is_steady_check],
     "09": [heading_pid_check],
+    "m1": [record_turning],
 }
 
 __all__ = ["CHECKS", "PLACEHOLDER", "CheckResult", "install_cell_guard", "overshoots_from_history",
-           "own_or_reference", "reference_circle_run", "reference_vlcc_rhs", "reference_zigzag_run", "turning_distances", "zigzag_extremes"] + sorted(
+           "own_or_reference", "reference_circle_run", "reference_vlcc_rhs", "reference_zigzag_run",
+           "turning_distances", "zigzag_extremes"] + sorted(
     {f.__name__ for checks in CHECKS.values() for f in checks})
