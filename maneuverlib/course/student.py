@@ -46,7 +46,8 @@ ANSWER_TAG = "solution"
 NBGRADER_MARKER = "nbgrader source"     # the first words of the marker file of an nbgrader source folder
 COURSE_MAP = "00_course.ipynb"
 WHEEL = f"maneuverlib-{__version__}-py3-none-any.whl"
-CHECK = re.compile(r"\bselfcheck\.(?!own_or_reference\()\w+\(")  # a check (not the choice of simulator)
+# a check cell (the choice of simulator is not one)
+CHECK = re.compile(r"\b(?:selfcheck|stability_check|autopilot_check)\.(?!own_or_reference\()\w+\(")
 EXPLORER = "maneuverlib.teach.explorers"
 
 EDITION_NOTE = """\

@@ -7,6 +7,7 @@ is told which one.
 """
 import math
 
+from .. import autopilot
 from ..autopilot import INTEGRATION_BAND_RAD, nomoto_gains, pid_step
 from .compare import compare
 
@@ -92,6 +93,6 @@ def heading_pid_check(student):
          "change winds it up", no_band),
         ("the integral is updated before the command uses it: the command uses the integral so far", integral_first),
     ]
-    return compare("heading_pid", student, pid_step, _cases(), mistakes,
+    return compare("heading_pid", student, pid_step, _cases(), mistakes, modules=(autopilot,),
                     describe=lambda c: f"error {math.degrees(c[1]):g} deg, yaw rate {math.degrees(c[2]):g} deg/s, "
                                        f"integral {math.degrees(c[3]):g} deg s, limit {math.degrees(c[5]):g} deg")

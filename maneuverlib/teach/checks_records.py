@@ -4,8 +4,8 @@ The student's ``record_turning(t_s, north_m, east_m, heading_deg, execute_s, app
 (advance, transfer, tactical diameter) in m from the smoothed track; the reference reads them as
 :func:`maneuverlib.records.evaluate` does (linear interpolation at the execute and at the 90 and
 180 deg crossings of the heading change, :func:`~maneuverlib.geometry.turning_geometry`). The test
-records are the shipped synthetic circles (port and starboard, ramp and step rudder, full and model
-scale), each at its detected execute and approach heading.
+records are shipped synthetic circles (port and starboard, full and model scale), each at its
+detected execute and approach heading.
 """
 import functools
 import math
@@ -17,8 +17,10 @@ from ..records import evaluation, execute
 from .compare import compare
 
 MODULES = (records, geometry)  # an answer calling these hands the exercise to the library
-CIRCLES = ("synthetic_circle_35_port.csv", "synthetic_circle_35_starboard_helm.csv",
-           "synthetic_circle_35_port_step.csv", "synthetic_model_circle_35_port.csv")
+# record -> the sample interval (s) the check reads it at: every second sample of a full-scale record, every
+# fifth of the model's (the graded release stores the test records: they stay small)
+CIRCLES = {"synthetic_circle_35_port.csv": 2.0, "synthetic_circle_35_starboard_helm.csv": 2.0,
+           "synthetic_model_circle_35_port.csv": 0.5}
 
 
 def _arrays(t_s, north_m, east_m, heading_deg):
@@ -54,14 +56,20 @@ def record_turning_reference(t_s, north_m, east_m, heading_deg, execute_s, appro
 
 @functools.cache
 def _cases():
-    """Return the test cases: (t, north, east, heading, execute_s, approach_deg) of each shipped circle."""
+    """Return the test cases: (t, north, east, heading, execute_s, approach_deg) of shipped circles, port and
+    starboard, full and model scale, from shortly before the execute to shortly after the 180 deg point."""
     out = []
-    for name in CIRCLES:
+    for name, dt in CIRCLES.items():
         record = records.read_record(data_path("trials", name))
-        t_e = records.detect_execute(record, "circle").t_s
+        found = records.evaluate(record, "circle").metrics
+        t_e = found["execute_s"]
         d = record.data
-        out.append((d.index.to_numpy(), d["north_m"].to_numpy(), d["east_m"].to_numpy(),
-                    d["heading_deg"].to_numpy(), float(t_e), float(evaluation.approach_heading_deg(record, t_e))))
+        t = d.index.to_numpy()
+        step = max(1, round(dt / record.dt_s))
+        keep = np.flatnonzero((t > t_e - 0.1 * found["time_to_180_s"]) & (t < t_e + 1.1 * found["time_to_180_s"]))
+        keep = keep[::step]
+        out.append((t[keep], d["north_m"].to_numpy()[keep], d["east_m"].to_numpy()[keep],
+                    d["heading_deg"].to_numpy()[keep], float(t_e), float(evaluation.approach_heading_deg(record, t_e))))
     return tuple(out)
 
 

@@ -16,7 +16,7 @@ import re
 
 from . import compare, selfcheck
 
-CHECK_CALL = re.compile(r"\bselfcheck\.(\w+)\((\w+)\)")
+CHECK_CALL = re.compile(r"\b(?:selfcheck|stability_check|autopilot_check)\.(\w+)\((\w+)\)")
 FEEDBACK_CONFIG = ("c.GenerateFeedback.preprocessors = ['nbgrader.preprocessors.GetGrades', "
                    "'nbgrader.preprocessors.ClearHiddenTests', "
                    "'nbconvert.preprocessors.CSSHTMLHeaderPreprocessor']\n")
@@ -90,8 +90,8 @@ def _takes_function(check):
 
 def _recorded_name(check):
     """Return the exercise name under which check records (the name its verdicts start with)."""
-    return {"circle_run": "my_circle_test", "zigzag_run": "my_zigzag_test",
-            "is_steady_check": "is_steady"}.get(check.__name__, check.__name__)
+    return {"circle_run": "my_circle_test", "zigzag_run": "my_zigzag_test", "is_steady_check": "is_steady",
+            "heading_pid_check": "heading_pid"}.get(check.__name__, check.__name__)
 
 
 def with_hidden_test(source):

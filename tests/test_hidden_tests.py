@@ -1,0 +1,59 @@
+"""The graded release's hidden tests decide alone, in the cell, with numpy: for the exercises graded since
+notebooks 08, 09 and M1 (the nbgrader round trip, test_nbgrader.py, runs notebook 01's).
+
+The hidden region of each graded check cell is run (without the visible check, which a student could
+patch) on the key's answer (passes), a wrong answer (fails: differs from the stored values) and an
+answer that calls the library (fails: scores 0).
+"""
+import re
+from pathlib import Path
+
+import matplotlib
+import nbformat
+import pytest
+
+from maneuverlib.course.student import nbgrader_notebook
+
+matplotlib.use("Agg")
+ROOT = Path(__file__).resolve().parent.parent / "notebooks"
+HIDDEN = re.compile(r"### BEGIN HIDDEN TESTS\n(.*?)### END HIDDEN TESTS", re.S)
+
+# notebook -> (the answer's name, a wrong answer's source, an answer delegating to the library)
+CASES = {
+    "08_course_stability": ("is_steady", "def is_steady(t_s, r_deg_s, window_s=300.0, tol_deg_s=0.0002):\n"
+                                         "    return bool(abs(r_deg_s[-1] - r_deg_s[0]) < tol_deg_s)\n",
+                            "from maneuverlib.stability_trials import is_steady\n"),
+    "09_wind_current_autopilot": ("heading_pid", "def heading_pid(gains, error_rad, yaw_rate_rad_s, integral_rad_s, "
+                                                 "dt_s, limit_rad):\n    return gains.kp * error_rad, integral_rad_s\n",
+                                  "from maneuverlib.autopilot import pid_step\nheading_pid = pid_step\n"),
+    "m1_full_scale_trial": ("record_turning", "def record_turning(t_s, north_m, east_m, heading_deg, execute_s, "
+                                              "approach_deg):\n    return 1000.0, 400.0, 1200.0\n",
+                            "from maneuverlib import records\n\ndef record_turning(*args):\n"
+                            "    return records.evaluate(*args)\n"),
+}
+
+
+def _hidden_and_key(stem, name):
+    """Return (the hidden test of the graded cell checking name, the namespace of the key's answer)."""
+    key = nbformat.read(ROOT / f"{stem}.ipynb", as_version=4)
+    graded, _ = nbgrader_notebook(key, stem)
+    (hidden,) = [HIDDEN.search(c.source).group(1) for c in graded.cells
+                 if c.metadata.get("nbgrader", {}).get("grade") and f"({name})" in c.source]
+    setup = "import math\nimport numpy as np\nfrom maneuverlib.autopilot import INTEGRATION_BAND_DEG\n"
+    answer = next(c.source for c in key.cells if c.cell_type == "code" and f"def {name}(" in c.source)
+    namespace = {}
+    exec(setup, namespace)
+    exec(answer, namespace)
+    return hidden, namespace
+
+
+@pytest.mark.parametrize("stem", CASES)
+def test_the_hidden_test_passes_the_key_and_fails_a_wrong_and_a_delegated_answer(stem):
+    name, wrong, delegated = CASES[stem]
+    hidden, namespace = _hidden_and_key(stem, name)
+    exec(hidden, dict(namespace))                                        # the key's answer: full marks
+    for answer, words in ((wrong, "differs from the stored reference"), (delegated, "scores 0")):
+        ns = dict(namespace)
+        exec(answer, ns)
+        with pytest.raises(AssertionError, match=words):
+            exec(hidden, ns)
