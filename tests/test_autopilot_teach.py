@@ -21,8 +21,8 @@ def _pid(sign=1.0, degrees=False, clip=True, hold_clipped=True, band=True):
     return student
 
 
-def test_the_reference_and_a_right_answer_pass():
-    assert heading_pid_check(pid_step)
+def test_a_right_answer_passes_and_the_reference_itself_is_refused():
+    assert heading_pid_check(pid_step).mistake == "delegation"   # the library's own: scores 0
     assert heading_pid_check(_pid())
 
 

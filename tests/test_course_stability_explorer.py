@@ -135,9 +135,14 @@ def test_an_update_takes_well_under_half_a_second_and_keeps_the_background():
     assert explorer.full_redraws == redraws   # fixed axes: only the moving artists are drawn
 
 
-def test_the_self_check_accepts_the_reference_and_names_a_mistake(capsys):
+def test_the_self_check_accepts_a_right_answer_refuses_the_reference_and_names_a_mistake(capsys):
     from maneuverlib.stability_trials import is_steady
-    assert stability_check.is_steady_check(is_steady)
+    assert stability_check.is_steady_check(is_steady).mistake == "delegation"   # the library's own: scores 0
+
+    def right(t, r, w, tol):
+        t, r = np.asarray(t, dtype=float), np.asarray(r, dtype=float)
+        return bool(t[-1] - t[0] >= w and abs(r[-1] - np.interp(t[-1] - w, t, r)) < tol)
+    assert stability_check.is_steady_check(right)
 
     def signed(t, r, w, tol):
         return bool(t[-1] - t[0] >= w and r[-1] - np.interp(t[-1] - w, t, r) < tol)

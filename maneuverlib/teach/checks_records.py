@@ -12,7 +12,8 @@ import math
 
 import numpy as np
 
-from .. import data_path, geometry, records
+from .. import geometry, records
+from ..datafiles import data_path
 from ..records import evaluation, execute
 from .compare import compare
 
