@@ -320,3 +320,15 @@ def test_an_answer_that_delegates_to_the_library_scores_zero_and_says_so(answer)
     assert not verdict and verdict.mistake == "delegation"
     assert "calls the library's reference (maneuverlib.balls" in verdict.message and "scores 0" in verdict.message
 
+
+
+def test_later_cells_run_the_students_function_only_while_it_passes_its_check(capsys):
+    right, [(wrong, _), *_] = free_fall_variants()
+    reference = object()
+    assert check.free_fall_rhs(right)
+    capsys.readouterr()
+    assert check.own_or_reference("free_fall_rhs", reference) is right
+    assert capsys.readouterr().out.strip() == "The runs below use your free_fall_rhs (it passed its check)."
+    assert not check.free_fall_rhs(wrong)
+    assert check.own_or_reference("free_fall_rhs", reference) is reference
+    assert "has not passed its check yet" in capsys.readouterr().out
