@@ -54,8 +54,8 @@ def test_the_count_leaves_out_equations_code_links_references_and_answers():
         nbformat.v4.new_markdown_cell("Because the rudder force is small.", metadata={"tags": [ANSWER_TAG]}),
         nbformat.v4.new_code_cell("x = 1  # not prose"),
     ]
-    # "##" and "$C", "<", "0$," : '##' and '<' hold no letter or digit
-    assert lesson_words(nb) == len("A title The ship turns if $C 0$, see [the map].".split())
+    # '##' and '<' hold no letter or digit; the equation, code, comment, link target and references go
+    assert lesson_words(nb) == len(["A", "title", "The", "ship", "turns", "if", "$C", "0$,", "see", "[the", "map]."])
 
 
 def test_a_lesson_over_the_limit_fails():

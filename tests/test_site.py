@@ -8,6 +8,7 @@ that may load only local addresses opens the front page and the lesson.
 """
 import copy
 import functools
+import html
 import http.server
 import re
 import threading
@@ -103,3 +104,41 @@ def test_every_page_carries_the_course_favicon(site):
         link = re.search(r'<link rel="icon" href="([^"]+)"', page.read_text(encoding="utf-8"))
         assert link, f"{page.name} has no favicon link"
         assert (page.parent / link.group(1)).resolve().is_file(), link.group(1)
+
+
+
+COLUMN_PX = 688   # the book theme's text column at a 1280 px wide window
+DISPLAY_MATH = re.compile(r'<div class="math notranslate nohighlight">(.*?)</div>', re.S)
+# Typesets each display equation as a block of the page's own text; returns [the block's width, [widths]].
+TYPESET_IN_COLUMN = """async (sources) => {
+    const column = document.querySelector('div.math').parentElement;   // a section of the page's text
+    const blocks = sources.map(tex => {
+        const div = document.createElement('div');
+        div.className = 'math notranslate nohighlight';
+        div.textContent = tex;
+        column.appendChild(div);
+        return div;
+    });
+    await MathJax.typesetPromise(blocks);
+    return [blocks[0].getBoundingClientRect().width,
+            blocks.map(b => b.querySelector('mjx-math').getBoundingClientRect().width)];
+}"""
+
+
+@pytest.mark.browser
+def test_every_display_equation_fits_the_text_column(site, server):
+    """Every display equation of every page, typeset in one page's text column (one page load, not one per page)."""
+    from offline_browser import WAIT_FOR_MATHJAX
+    pages = sorted((site.html_dir / "notebooks").glob("*.html")) + [site.html_dir / "docs" / "model.html"]
+    equations = [(path.name, html.unescape(tex).strip())
+                 for path in pages for tex in DISPLAY_MATH.findall(path.read_text(encoding="utf-8"))]
+    assert len(equations) >= 50, f"only {len(equations)} display equations found in the pages"
+    with offline_page() as (page, _):
+        page.set_viewport_size({"width": 1280, "height": 720})
+        page.goto(f"{server}/docs/model.html", wait_until="load")
+        page.evaluate(WAIT_FOR_MATHJAX)
+        column, widths = page.evaluate(TYPESET_IN_COLUMN, [tex for _, tex in equations])
+    assert column == pytest.approx(COLUMN_PX, abs=1)
+    too_wide = [f"{name}: {width:.0f} px: {' '.join(tex.split())[:80]}"
+                for (name, tex), width in zip(equations, widths) if width > COLUMN_PX]
+    assert too_wide == [], "\n".join(too_wide)
