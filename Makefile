@@ -5,6 +5,10 @@ PORT   ?= 8888
 PY     := $(VENV)/bin/python
 # Quiet installs: pip's log goes to a file and is shown only if the install fails. No byte-compiling
 # of every installed file up front (Python compiles what it imports, once): a shorter first start.
+# ... which holds only where Python may write its bytecode cache: a machine that sets
+# PYTHONDONTWRITEBYTECODE (some CI images and containers do) would compile scipy, pandas and matplotlib
+# from source in every process - each test worker, each notebook's kernel - at ~8 s of CPU a time.
+unexport PYTHONDONTWRITEBYTECODE
 PIP    := PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_ROOT_USER_ACTION=ignore $(PY) -m pip install --no-compile -c constraints.txt
 LOG    := $(VENV)/install.log
 RUNTIME_STAMP := $(VENV)/.runtime-stamp

@@ -25,6 +25,10 @@ QUICK_NOTEBOOKS = {"01_free_fall.ipynb"}  # the short lesson of `make check`
 # file -> test names (prefixes of the item name) that are slow; an empty tuple: the whole file.
 SLOW = {
     "test_fuzz.py": (),                          # hypothesis: hundreds of trials
+    "test_claims.py": (),                        # reads every lesson's executed copy (runs each once)
+    "test_figures.py": (),                       # the same, and executes its own audit notebooks
+    "test_report.py": (),                        # executes m3 and typesets the PDF
+    "test_dependencies.py": ("test_the_physics_imports_and_runs_without_jupyter",),  # a fresh interpreter
     "test_explorers.py": ("test_every_value_of_every_slider_runs", "test_offline_voila_template",
                           "test_reset_and_keep_this_run"),  # widgets drawn to PNG, every slider value
     "test_course_stability_explorer.py": (),     # the explorer's curve and figure per test
