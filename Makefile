@@ -48,9 +48,10 @@ test: venv
 	$(PY) -m pytest -q tests/test_fuzz.py
 
 # The quick tier (CONTRIBUTING, "Running tests"): the library's unit tests, lint, types and the short
-# lesson 01 - everything not marked slow or browser - in one process, in about 30 s.
+# lesson 01 - everything not marked slow or browser - on 2 workers (lesson 01's kernel beside the rest),
+# in about 30 s.
 check: venv
-	$(PY) -m pytest -m "not slow and not browser" -q --durations=5
+	$(PY) -m pytest -m "not slow and not browser" -q -n 2 --durations=5
 
 # Trials (with the ratio to the naive reference), explorers, spirals; BENCH_ARGS=--grading --site --profile add
 # nbgrader's autograde per student, the whole `make site` and a profile of the circle.

@@ -29,14 +29,18 @@ SLOW = {
     "test_figures.py": (),                       # the same, and executes its own audit notebooks
     "test_report.py": (),                        # executes m3 and typesets the PDF
     "test_dependencies.py": ("test_the_physics_imports_and_runs_without_jupyter",),  # a fresh interpreter
-    "test_explorers.py": ("test_every_value_of_every_slider_runs", "test_offline_voila_template",
-                          "test_reset_and_keep_this_run"),  # widgets drawn to PNG, every slider value
+    "test_explorers.py": (),                     # the explorers: widgets drawn to PNG, every slider value
     "test_course_stability_explorer.py": (),     # the explorer's curve and figure per test
     "test_records_realistic.py": ("test_nomoto_fit_recovers", "test_independent_circle_record",
                                   "test_circle_evaluation_draws"),
     "test_records_cli.py": ("test_evaluate_zigzag_model_record_with_given_angle_and_plot",),
     "test_cli.py": ("test_python_dash_m_maneuverlib_runs_a_subcommand",),  # a fresh interpreter
-    "test_student.py": ("test_m2s_worked_example_runs_in_the_edition",),  # a kernel
+    # The course tooling's own tests (student edition, hand-out, Binder files, self-checks) sit
+    # outside the quick tier, which is the library's (CONTRIBUTING, "Running tests").
+    "test_student.py": (),
+    "test_handout.py": (),
+    "test_binder.py": (),
+    "test_selfcheck.py": (),
     "test_autopilot_teach.py": ("test_the_explorer_shows_course_keeping",),
     "test_autopilot.py": ("test_cli_autopilot_json",),
     "test_course_stability.py": ("test_reverse_spiral", "test_a_course_stable_ship_has_no_loop",
