@@ -1,4 +1,4 @@
-"""Each lesson 01-08 carries at most 1,200 words of prose outside its solution cells.
+"""Each lesson 01-08 (and the assignment M1) carries at most 1,200 words of prose outside its solution cells.
 
 How the words are counted. The prose is the markdown the student edition keeps: every markdown cell
 except those tagged ``solution`` (the key's answers to "why" and "reflect" questions, which the edition
@@ -14,7 +14,7 @@ import nbformat
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-LESSONS = sorted((ROOT / "notebooks").glob("0[1-8]_*.ipynb"))
+LESSONS = sorted((ROOT / "notebooks").glob("0[1-8]_*.ipynb")) + sorted((ROOT / "notebooks").glob("m1_*.ipynb"))
 LIMIT = 1200
 ANSWER_TAG = "solution"  # the tag maneuverlib.course.student drops from the edition
 REFERENCES = re.compile(r"^#+\s*(?:\d+\.\s*)?References\b", re.M)
