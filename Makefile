@@ -5,6 +5,10 @@ PORT   ?= 8888
 PY     := $(VENV)/bin/python
 # Quiet installs: pip's log goes to a file and is shown only if the install fails. No byte-compiling
 # of every installed file up front (Python compiles what it imports, once): a shorter first start.
+# ... which holds only where Python may write its bytecode cache: a machine that sets
+# PYTHONDONTWRITEBYTECODE (some CI images and containers do) would compile scipy, pandas and matplotlib
+# from source in every process - each test worker, each notebook's kernel - at ~8 s of CPU a time.
+unexport PYTHONDONTWRITEBYTECODE
 PIP    := PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_ROOT_USER_ACTION=ignore $(PY) -m pip install --no-compile -c constraints.txt
 LOG    := $(VENV)/install.log
 RUNTIME_STAMP := $(VENV)/.runtime-stamp
@@ -44,9 +48,10 @@ test: venv
 	$(PY) -m pytest -q tests/test_fuzz.py
 
 # The quick tier (CONTRIBUTING, "Running tests"): the library's unit tests, lint, types and the short
-# lesson 01 - everything not marked slow or browser - in one process, in about 30 s.
+# lesson 01 - everything not marked slow or browser - on 2 workers (lesson 01's kernel beside the rest),
+# in about 30 s.
 check: venv
-	$(PY) -m pytest -m "not slow and not browser" -q --durations=5
+	$(PY) -m pytest -m "not slow and not browser" -q -n 2 --durations=5
 
 # Trials (with the ratio to the naive reference), explorers, spirals; BENCH_ARGS=--grading --site --profile add
 # nbgrader's autograde per student, the whole `make site` and a profile of the circle.
