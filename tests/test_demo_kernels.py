@@ -1,6 +1,7 @@
 """The dashboard's culler: a kernel a page has just taken from the pre-heated pool is not shut down
 under the page that is still connecting, and a kernel left without a page still is."""
 import asyncio
+import concurrent.futures
 from datetime import timedelta
 from types import SimpleNamespace
 
@@ -10,6 +11,13 @@ pytest.importorskip("jupyter_server", reason="the demo extra is not installed (p
 from jupyter_server._tz import utcnow  # noqa: E402
 
 from maneuverlib.course.voila_kernels import PageKernelManager  # noqa: E402
+
+
+def _cull(manager, kernel_id):
+    """Run the culler's check once, on an event loop of its own in a thread (this worker's thread may
+    already have one running, left by an earlier test)."""
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        pool.submit(asyncio.run, manager.cull_kernel_if_idle(kernel_id)).result()
 
 
 def _manager_with_kernel(idle_s):
@@ -27,16 +35,16 @@ def _manager_with_kernel(idle_s):
 
 def test_a_kernel_just_taken_from_the_pool_is_not_culled_before_its_page_connects():
     manager, kernel, shut = _manager_with_kernel(idle_s=300)   # pre-heated five minutes ago
-    asyncio.run(manager.cull_kernel_if_idle("k"))
+    _cull(manager, "k")
     assert shut == []
     assert utcnow() - kernel.last_activity < timedelta(seconds=5)
 
 
 def test_a_kernel_left_without_a_page_is_culled_once_idle():
     manager, kernel, shut = _manager_with_kernel(idle_s=300)
-    asyncio.run(manager.cull_kernel_if_idle("k"))               # first sight: the clock restarts
+    _cull(manager, "k")               # first sight: the clock restarts
     kernel.last_activity = utcnow() - timedelta(seconds=25)     # then no page, no message for 25 s
-    asyncio.run(manager.cull_kernel_if_idle("k"))
+    _cull(manager, "k")
     assert shut == ["k"]
 
 

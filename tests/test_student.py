@@ -52,7 +52,7 @@ def solution_lines(nb):
 
 def run(nb, allow_errors=False):
     """Execute nb in a fresh kernel from the repository root (raises CellExecutionError unless allow_errors)."""
-    client = NotebookClient(nb, timeout=120, kernel_name="python3", allow_errors=allow_errors,
+    client = NotebookClient(nb, timeout=120, startup_timeout=180, kernel_name="python3", allow_errors=allow_errors,
                             resources={"metadata": {"path": str(ROOT)}})
     client.execute()
     return nb

@@ -18,7 +18,8 @@ def execute(notebook, timeout_s=300, prelude=None):
         nb.cells.insert(0, nbformat.v4.new_code_cell(prelude))
     # Curve-encrypted channels where the kernel offers them: no plain-TCP warning from the kernel.
     config = Config({"KernelManager": {"transport_encryption": "auto"}})
-    client = NotebookClient(nb, config=config, timeout=timeout_s, kernel_name="python3",
+    # startup_timeout: a kernel can take over a minute to start on a machine loaded far beyond its cores.
+    client = NotebookClient(nb, config=config, timeout=timeout_s, startup_timeout=180, kernel_name="python3",
                             resources={"metadata": {"path": str(notebook.parent)}})
     # An event loop of our own, closed at the end (also when run in a worker thread).
     asyncio.run(client.async_execute())
