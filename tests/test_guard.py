@@ -90,7 +90,7 @@ def test_a_checks_verdict_is_shown_alone_even_in_a_cell_using_an_unchecked_exerc
 
 def test_a_name_a_failed_cell_could_not_make_is_put_down_to_the_exercise_behind_it(shell, capsys):
     shell.run_cell(METRICS, store_history=True)
-    last_line(shell, 'table = my_metrics({"advance": 3.0})["advance_m"]', capsys)
-    line = last_line(shell, "print(table)", capsys)
+    last_line(shell, 'rows = 2\ntable = my_metrics({"advance": 3.0})["advance_m"]', capsys)
+    line = last_line(shell, "print(rows, table)", capsys)               # rows was made: table is named
     assert line.startswith("NameError: name 'table' is not defined - this cell needs table")
     assert "because of your my_metrics: fix my_metrics" in line

@@ -98,9 +98,10 @@ def suspect_message(shell, error, tb):
         _SHOWN["blame"] = names
         return (f"{_what(error)} - this cell uses your {names} (an exercise above, not checked on its own): "
                 f"fix {names} and run its cell again")
-    missing = [name for name in used if name in BLAME]
+    user = getattr(shell, "user_ns", {})
+    missing = [name for name in used if name in BLAME and name not in user]  # what the failed cell did not make
     if missing:
-        name = sorted(missing)[0]
+        name = getattr(error, "name", None) if getattr(error, "name", None) in missing else sorted(missing)[0]
         _SHOWN["blame"] = BLAME[name]
         return (f"{_what(error)} - this cell needs {name}, which a cell above could not make because of your "
                 f"{BLAME[name]}: fix {BLAME[name]} and run the cells from there again")
