@@ -2,6 +2,7 @@
 import functools
 
 from . import validate
+from .docstrings import shared_doc
 from .environment import Environment, through_water
 from .results import TrialResult, mark_at
 from .ship import Ship
@@ -16,6 +17,7 @@ CRASH_STOP_LIMIT_LV = 3000.0   # counted with the slower of approach and astern 
 CRASH_STOP_STEP = 8.5
 
 
+@shared_doc
 def crash_stop_test(ship: Ship | None = None, speed_kn: float = 15.0, astern_command_kn: float = -15.0,
                     rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of a crash stop: at t = 0 the command speed jumps to astern_command_kn.
@@ -25,17 +27,12 @@ def crash_stop_test(ship: Ship | None = None, speed_kn: float = 15.0, astern_com
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
     astern_command_kn : float, optional
         The astern command speed in knots, -30 to -0.5; default -15.
-    rtol, atol : float, optional
-        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
-        defaults 1e-6 and 1e-8.
-    environment : Environment or None, optional
-        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+    {{tolerances}}
+    {{environment}}
 
     Returns
     -------
@@ -46,11 +43,7 @@ def crash_stop_test(ship: Ship | None = None, speed_kn: float = 15.0, astern_com
 
     Raises
     ------
-    InputError
-        For an argument outside its range (the message names it, its value and the range), or a
-        trial that cannot be completed with these settings (the message says why).
-    ModelValidityError
-        If the run leaves the model's range of validity (u <= 0).
+    {{trial_raises}}
 
     Examples
     --------

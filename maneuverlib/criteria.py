@@ -4,6 +4,7 @@ from dataclasses import dataclass
 import pandas as pd
 
 from . import validate
+from .docstrings import shared_doc
 from .maneuvers import circle_test, crash_stop_test, initial_turning_test, zigzag_test
 from .ship import Ship, ship_or_default
 from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, knots_to_m_s
@@ -25,24 +26,25 @@ class Criterion:
         return self.value <= self.limit
 
 
-def first_overshoot_limit_deg(l_over_v_s):
+def _overshoot_limit_deg(l_over_v_s: float, short: float, long: float, offset: float, slope: float) -> float:
+    """Return an IMO 10/10 overshoot limit (deg): ``short`` below L/V = 10 s, ``long`` from 30 s, and
+    ``offset + slope * L/V`` between."""
+    l_over_v_s = validate.positive("l_over_v_s", l_over_v_s)
+    if l_over_v_s < 10:
+        return short
+    if l_over_v_s >= 30:
+        return long
+    return offset + slope * l_over_v_s
+
+
+def first_overshoot_limit_deg(l_over_v_s: float) -> float:
     """Return the IMO limit (deg) of the 10/10 first overshoot for a given L/V in seconds."""
-    l_over_v_s = validate.positive("l_over_v_s", l_over_v_s)
-    if l_over_v_s < 10:
-        return 10.0
-    if l_over_v_s >= 30:
-        return 20.0
-    return 5.0 + 0.5 * l_over_v_s
+    return _overshoot_limit_deg(l_over_v_s, 10.0, 20.0, 5.0, 0.5)
 
 
-def second_overshoot_limit_deg(l_over_v_s):
+def second_overshoot_limit_deg(l_over_v_s: float) -> float:
     """Return the IMO limit (deg) of the 10/10 second overshoot for a given L/V in seconds."""
-    l_over_v_s = validate.positive("l_over_v_s", l_over_v_s)
-    if l_over_v_s < 10:
-        return 25.0
-    if l_over_v_s >= 30:
-        return 40.0
-    return 17.5 + 0.75 * l_over_v_s
+    return _overshoot_limit_deg(l_over_v_s, 25.0, 40.0, 17.5, 0.75)
 
 
 def judge(L_m: float, speed_m_s: float, circle: dict | None = None, initial_turning: dict | None = None,
@@ -133,6 +135,7 @@ class IMOAssessment:
         return all(c.passed for c in self.criteria)
 
 
+@shared_doc
 def imo_criteria(ship: Ship | None = None, speed_kn: float | None = None,
                  rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S) -> IMOAssessment:
     """Run the IMO set of trials for ship and return an IMOAssessment.
@@ -144,8 +147,7 @@ def imo_criteria(ship: Ship | None = None, speed_kn: float | None = None,
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
+    {{ship}}
     speed_kn : float or None, optional
         Approach speed in knots, 0.5 to 30; None, the default, is the ship's approach speed.
     rate_deg_s : float or None, optional

@@ -10,6 +10,7 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from . import validate
+from .docstrings import shared_doc
 from .ship import Derivatives, Ship, ship_or_default
 from .units import MAX_RUDDER_DEG, knots_to_m_s
 
@@ -53,13 +54,13 @@ def stability_index_prime(derivatives, m_prime):
     return d.Yv * d.Nr - d.Nv * (d.Yr - m_prime)
 
 
+@shared_doc
 def stability_index(ship: Ship | None) -> float:
     """Return the ship's C = Yv Nr - Nv (Yr - m'): C > 0 course-stable, C < 0 course-unstable.
 
     Parameters
     ----------
-    ship : Ship or None
-        The ship (from ``load_ship`` or ``modified``); None is the course's VLCC.
+    {{ship_or_none}}
 
     Returns
     -------
@@ -83,13 +84,13 @@ def _speed_m_s(ship, speed_kn):
     return knots_to_m_s(ship.approach_speed_kn if speed_kn is None else validate.speed_kn("speed_kn", speed_kn))
 
 
+@shared_doc
 def eigenvalues(ship: Ship | None, speed_kn: float | None = None) -> Eigenvalues:
     """Return the Eigenvalues of the linear sway-yaw system at speed_kn.
 
     Parameters
     ----------
-    ship : Ship or None
-        The ship (from ``load_ship`` or ``modified``); None is the course's VLCC.
+    {{ship_or_none}}
     speed_kn : float or None, optional
         Speed in knots, 0.5 to 30; None, the default, is the ship's approach speed.
 
@@ -139,13 +140,13 @@ class NomotoSeconds:
     T3_s: float
 
 
+@shared_doc
 def nomoto(ship: Ship | None) -> Nomoto:
     """Return the Nomoto constants of the linear model: r/delta = K (1 + T3 s)/((1 + T1 s)(1 + T2 s)).
 
     Parameters
     ----------
-    ship : Ship or None
-        The ship (from ``load_ship`` or ``modified``); None is the course's VLCC.
+    {{ship_or_none}}
 
     Returns
     -------

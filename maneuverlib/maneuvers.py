@@ -15,6 +15,7 @@ from collections.abc import Sequence
 
 from . import validate
 from .crash_stop import crash_stop_test
+from .docstrings import shared_doc
 from .environment import Environment, through_water
 from .geometry import overshoot_angles, turning_geometry
 from .results import TrialResult, mark_at
@@ -22,15 +23,15 @@ from .ship import Ship
 from .simulate import ATOL, RTOL, Crossing, Phase, Trajectory, run_phase
 from .steady_turn import NeutralRudder, neutral_rudder
 from .trial_base import (
-                         environment_setting,
-                         heading_change,
-                         initial_state,
-                         l_over_v_s,
-                         side_name,
-                         steadiness,
-                         trial_setup,
-                         turn_failure,
-                         turning_command,
+    environment_setting,
+    heading_change,
+    initial_state,
+    l_over_v_s,
+    side_name,
+    steadiness,
+    trial_setup,
+    turn_failure,
+    turning_command,
 )
 from .units import DEFAULT_RUDDER_RATE_DEG_S
 
@@ -51,6 +52,7 @@ STEADY_WINDOW_LV = 5.0
 STEADY_TOLERANCE = 1e-3
 
 
+@shared_doc
 def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 0.0,
                  duration_s: float = 1000.0, rate_deg_s: float | None = None,
                  start: Sequence[float] | None = None, sample_s: float = 1.0, rtol: float = RTOL, atol: float = ATOL,
@@ -62,10 +64,8 @@ def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
     rudder_deg : float, optional
         Rudder angle in deg, positive to port, within +-35 deg (the gear's limit); default 0.
     duration_s : float, optional
@@ -77,13 +77,10 @@ def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
         None starts at u = u_c, v = r = 0.
     sample_s : float, optional
         Sampling interval of ``series`` in s, 0.01 to 600 (and at most 10^6 rows); default 1.
-    rtol, atol : float, optional
-        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
-        defaults 1e-6 and 1e-8.
+    {{tolerances}}
     execute_s : float, optional
         Time of the rudder execute in s, 0 to 3600 and less than ``duration_s``; default 0.
-    environment : Environment or None, optional
-        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+    {{environment}}
 
     Returns
     -------
@@ -93,11 +90,7 @@ def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
 
     Raises
     ------
-    InputError
-        For an argument outside its range (the message names it, its value and the range), or a
-        trial that cannot be completed with these settings (the message says why).
-    ModelValidityError
-        If the run leaves the model's range of validity (u <= 0).
+    {{trial_raises}}
 
     Examples
     --------
@@ -139,6 +132,7 @@ def straight_run(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: f
                        L_m=ship.L_m)
 
 
+@shared_doc
 def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 35.0,
                 execute_s: float = 60.0, rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S,
                 duration_s: float | None = None, sample_s: float = 1.0, rtol: float = RTOL,
@@ -150,27 +144,20 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
     rudder_deg : float, optional
         Rudder angle in deg, positive to port (a port turn), nonzero, within +-35 deg; default 35.
     execute_s : float, optional
         Time of the rudder execute in s, 0 to 3600; default 60.
-    rate_deg_s : float or None, optional
-        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
-        instantaneously.
+    {{rate_deg_s}}
     duration_s : float or None, optional
         Length of the run in s (60 to 36000, at least 60 s after the execute); None, the default,
         runs until the heading has turned 360 deg and the turn is steady, at most 300 L/V.
     sample_s : float, optional
         Sampling interval of ``series`` in s, 0.01 to 600 (and at most 10^6 rows); default 1.
-    rtol, atol : float, optional
-        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
-        defaults 1e-6 and 1e-8.
-    environment : Environment or None, optional
-        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+    {{tolerances}}
+    {{environment}}
 
     Returns
     -------
@@ -185,11 +172,7 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
 
     Raises
     ------
-    InputError
-        For an argument outside its range (the message names it, its value and the range), or a
-        trial that cannot be completed with these settings (the message says why).
-    ModelValidityError
-        If the run leaves the model's range of validity (u <= 0).
+    {{trial_raises}}
 
     Examples
     --------
@@ -275,6 +258,7 @@ def circle_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
                        turn_side=side_name(turn))
 
 
+@shared_doc
 def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 10.0,
                 heading_deg: float = 10.0, rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S,
                 reversals: int = 4, sample_s: float = 1.0, rtol: float = RTOL, atol: float = ATOL,
@@ -287,28 +271,21 @@ def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
     rudder_deg : float, optional
         Size of the rudder angle in deg, > 0 and at most 35; default 10.
     heading_deg : float, optional
         Check heading change in deg, 1 to 90; default 10.
-    rate_deg_s : float or None, optional
-        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
-        instantaneously.
+    {{rate_deg_s}}
     reversals : int, optional
         Number of rudder reversals, 1 to 20; default 4.
     sample_s : float, optional
         Sampling interval of ``series`` in s, 0.01 to 600 (and at most 10^6 rows); default 1.
-    rtol, atol : float, optional
-        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
-        defaults 1e-6 and 1e-8.
+    {{tolerances}}
     first_rudder : {"port", "starboard"}, optional
         Side of the first rudder, and so of the first turn; default "port".
-    environment : Environment or None, optional
-        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+    {{environment}}
 
     Returns
     -------
@@ -320,11 +297,7 @@ def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
 
     Raises
     ------
-    InputError
-        For an argument outside its range (the message names it, its value and the range), or a
-        trial that cannot be completed with these settings (the message says why).
-    ModelValidityError
-        If the run leaves the model's range of validity (u <= 0).
+    {{trial_raises}}
 
     Examples
     --------
@@ -399,6 +372,7 @@ def zigzag_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: fl
                        L_m=ship.L_m, turn_side=first_rudder)
 
 
+@shared_doc
 def initial_turning_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 10.0,
                          heading_deg: float = 10.0, rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S,
                          rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
@@ -406,22 +380,15 @@ def initial_turning_test(ship: Ship | None = None, speed_kn: float = 15.0, rudde
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
     rudder_deg : float, optional
         Rudder angle in deg, positive to port, nonzero, within +-35 deg; default 10.
     heading_deg : float, optional
         Heading change that ends the run, in deg, 1 to 90; default 10.
-    rate_deg_s : float or None, optional
-        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
-        instantaneously.
-    rtol, atol : float, optional
-        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
-        defaults 1e-6 and 1e-8.
-    environment : Environment or None, optional
-        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+    {{rate_deg_s}}
+    {{tolerances}}
+    {{environment}}
 
     Returns
     -------
@@ -431,11 +398,7 @@ def initial_turning_test(ship: Ship | None = None, speed_kn: float = 15.0, rudde
 
     Raises
     ------
-    InputError
-        For an argument outside its range (the message names it, its value and the range), or a
-        trial that cannot be completed with these settings (the message says why).
-    ModelValidityError
-        If the run leaves the model's range of validity (u <= 0).
+    {{trial_raises}}
 
     Examples
     --------

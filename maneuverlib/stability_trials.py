@@ -12,29 +12,27 @@ Each returns a :class:`~maneuverlib.results.TrialResult` whose ``points`` is the
 points. Sign convention as everywhere in the course: positive rudder turns to port, so ``r < 0``.
 """
 import math
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
 
 from . import validate
+from .docstrings import shared_doc
+from .environment import Environment
 from .results import TrialResult, mark_at
+from .ship import Ship
 from .simulate import ATOL, RTOL, Phase, Trajectory, run_phase
+from .steady_hold import STEADY_TOL_PRIME, hold_until_steady, is_steady, steadiness
 from .steady_turn import AUTO_LIMIT_DEG_S
 from .trial_base import environment_setting, initial_state, trial_setup
-from .units import DEFAULT_RUDDER_RATE_DEG_S, m_s_to_knots
+from .units import DEFAULT_RUDDER_RATE_DEG_S
 
-# The steadiness criterion of every trial here, in the ship's own time (docs/model.md §3: in
-# t' = t V / L and r' = r L / V the motion is the same at every speed, so a rule in seconds and
-# deg/s would be 30 times too short and too loose at 0.5 kn): the yaw rate is steady when it stays
-# within STEADY_TOL_PRIME (in r') over the whole of the last STEADY_WINDOW_LV ship lengths, checked
-# on the dense output. At 15 kn (L/V = 45.3 s) that is 0.0002 deg/s over 300 s. The slowest mode of
-# the VLCC's steady turns is a surge-yaw oscillation decaying in 3-14 L/V; the whole window must
-# stay in the band, so a turning point of that oscillation does not pass for steadiness.
-STEADY_WINDOW_LV = 6.6
-STEADY_TOL_PRIME = 1.6e-4
-MAX_HOLD_LV = 450.0  # a step that is not steady after this long is recorded as not steady
-WINDOW_RANGE_LV = (0.2, 50.0)  # explicit window_s values, in L/V
-BAND_SAMPLES = 25  # points of the dense output that the band is checked at, per window
+# What the module offers: its trials, their defaults, and (from steady_hold) the steadiness rule.
+__all__ = ["spiral_test", "pullout_test", "reverse_spiral_test", "default_reverse_rates_deg_s", "is_steady",
+           "steadiness", "DEFAULT_SPIRAL_STEPS_DEG", "DEFAULT_REVERSE_RATES_DEG_S", "DEFAULT_GAIN_S",
+           "DEFAULT_INTEGRAL_TIME_S"]
+
 # Two legs of a direct spiral that differ by more than this in r' at one rudder angle are on
 # different branches: 50 times the steadiness tolerance, far below any branch-to-branch distance.
 HYSTERESIS_PRIME = 50 * STEADY_TOL_PRIME
@@ -57,84 +55,7 @@ DEFAULT_SPIRAL_STEPS_DEG = (10.0, 8.0, 6.0, 5.0, 4.5, 4.0, 3.5, 3.0, 2.5, 2.0, 1
 DEFAULT_REVERSE_RATES_DEG_S = tuple(np.round(np.arange(-0.28, 0.2801, 0.04), 2))
 
 
-def is_steady(t_s, r_deg_s, window_s=300.0, tol_deg_s=0.0002):
-    """Return True if a sampled yaw rate is steady: |r(t_end) - r(t_end - window_s)| < tol_deg_s.
-
-    The value window_s before the last sample is interpolated linearly between samples; a record
-    shorter than window_s is never steady. This is the rule of notebook 08's exercise, in seconds
-    and deg/s (the defaults are the trials' criterion at 15 kn); the trials themselves apply the
-    stricter band rule of :func:`steadiness` in the ship's own time.
-
-    Parameters
-    ----------
-    t_s : array_like of float
-        Sample times in s, increasing.
-    r_deg_s : array_like of float
-        Yaw rate at those times in deg/s.
-    window_s : float, optional
-        The window in s (> 0); default 300.
-    tol_deg_s : float, optional
-        The tolerance in deg/s (> 0); default 0.0002.
-
-    Returns
-    -------
-    bool
-        Whether the yaw rate changed by less than ``tol_deg_s`` over the last ``window_s``.
-
-    Examples
-    --------
-    >>> from maneuverlib import is_steady
-    >>> is_steady([0.0, 300.0, 600.0], [0.1, 0.1, 0.1])
-    True
-    """
-    t = np.asarray(t_s, dtype=float)
-    r = np.asarray(r_deg_s, dtype=float)
-    if t[-1] - t[0] < window_s:
-        return False
-    then = np.interp(t[-1] - window_s, t, r)
-    return bool(abs(r[-1] - then) < tol_deg_s)
-
-
-def steadiness(ship, u_c, window_s=None, tol_deg_s=None, max_hold_s=None, tol_prime=STEADY_TOL_PRIME):
-    """Return (window in s, tolerance in rad/s, time limit in s) of the steadiness rule at u_c (m/s).
-
-    None means the ship-time default: STEADY_WINDOW_LV L/V, tol_prime in r' (STEADY_TOL_PRIME, i.e.
-    0.0002 deg/s at 15 kn) and MAX_HOLD_LV L/V. Given values are checked against ranges in L/V.
-    """
-    l_over_v = ship.L_m / u_c
-    low, high = (x * l_over_v for x in WINDOW_RANGE_LV)
-    at = f"s ({WINDOW_RANGE_LV[0]:g} to {WINDOW_RANGE_LV[1]:g} L/V at {m_s_to_knots(u_c):.4g} kn)"
-    window = STEADY_WINDOW_LV * l_over_v if window_s is None else validate.in_range("window_s", window_s, low,
-                                                                                    high, at)
-    tol = tol_prime / l_over_v if tol_deg_s is None else math.radians(
-        validate.in_range("tol_deg_s", tol_deg_s, 1e-7, 0.1, "deg/s"))
-    top = 4 * MAX_HOLD_LV * l_over_v
-    limit = MAX_HOLD_LV * l_over_v if max_hold_s is None else validate.in_range(
-        "max_hold_s", max_hold_s, window, top, f"s (one window to {4 * MAX_HOLD_LV:g} L/V)")
-    return window, tol, max(limit, window)
-
-
-def _hold_until_steady(model, trajectory, t, state, u_c, command, gear, window, tol, max_hold, rtol, atol):
-    """Hold a rudder command until the yaw rate is steady; return (t, state, time held, steady).
-
-    Steady: over one whole window after the rudder has reached its command, the yaw rate stayed
-    within a band ``tol`` (rad/s) wide (max - min of the dense output at BAND_SAMPLES instants).
-    """
-    start, was_at_command = t, False
-    while t - start < max_hold:
-        piece = Trajectory()
-        t, state, _ = run_phase(model, piece, t, state, Phase(t + window, u_c, command, gear), rtol=rtol, atol=atol)
-        trajectory.pieces.extend(piece.pieces)
-        at_command = abs(state[6] - command) < 1e-12
-        if at_command and was_at_command:
-            _, states = piece.states_at(np.linspace(t - window, t, BAND_SAMPLES))
-            if np.ptp(states[:, 2]) < tol:
-                return t, state, t - start, True
-        was_at_command = at_command
-    return t, state, t - start, False
-
-
-def _steady_row(leg, rudder_deg, state, held, steady):
+def _steady_row(leg: str, rudder_deg: float, state: np.ndarray, held: float, steady: bool) -> dict:
     """Return one row of a spiral's points: the steady turn at the end of a hold."""
     u, v, r = state[0], state[1], state[2]
     return {"leg": leg, "rudder_deg": float(rudder_deg), "r_deg_s": math.degrees(r), "u_m_s": float(u),
@@ -142,9 +63,12 @@ def _steady_row(leg, rudder_deg, state, held, steady):
             "hold_s": float(held), "steady": bool(steady)}
 
 
-def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_DEG,
-                rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, window_s=None, tol_deg_s=None,
-                max_hold_s=None, sample_s=5.0, rtol=RTOL, atol=ATOL, environment=None):
+@shared_doc
+def spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
+                rudder_steps_deg: Sequence[float] = DEFAULT_SPIRAL_STEPS_DEG,
+                rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, window_s: float | None = None,
+                tol_deg_s: float | None = None, max_hold_s: float | None = None, sample_s: float = 5.0,
+                rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of the direct (Dieudonne) spiral.
 
     From the straight course the rudder goes to the first of ``rudder_steps_deg`` (one extreme) and
@@ -166,31 +90,12 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
     rudder_steps_deg : sequence of float, optional
         At least 3 rudder angles in deg (positive to port, within +-35), strictly falling or rising,
         from one extreme to the other; default 10 to -10 deg, finer near zero.
-    rate_deg_s : float or None, optional
-        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
-        instantaneously.
-    window_s : float or None, optional
-        Steadiness window in s (10 to 3600); None, the default, is 6.6 L/V (300 s at 15 kn).
-    tol_deg_s : float or None, optional
-        Steady: the yaw rate stays within this band (deg/s) over the whole window; None, the
-        default, is 1.6e-4 in r' = r L / V (0.0002 deg/s at 15 kn).
-    max_hold_s : float or None, optional
-        A hold not steady after this long (s) is kept with ``steady = False``; None, the default, is
-        450 L/V.
-    sample_s : float, optional
-        Sampling interval of ``series`` in s, 0.01 to 600; default 5.
-    rtol, atol : float, optional
-        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
-        defaults 1e-6 and 1e-8.
-    environment : Environment or None, optional
-        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+    {{hold_settings}}
 
     Returns
     -------
@@ -200,17 +105,14 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
 
     Raises
     ------
-    InputError
-        For an argument outside its range (the message names it, its value and the range), or a
-        trial that cannot be completed with these settings (the message says why).
-    ModelValidityError
-        If the run leaves the model's range of validity (u <= 0).
+    {{trial_raises}}
 
     Examples
     --------
     >>> from maneuverlib import spiral_test
     >>> spiral = spiral_test(speed_kn=15)
-    >>> spiral.points[["leg", "rudder_deg", "r_deg_s"]].head(3)  # doctest: +SKIP
+    >>> spiral.metrics["loop_width_deg"], spiral.metrics["unsteady_points"]
+    (7.5, 0)
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s)
@@ -228,7 +130,7 @@ def spiral_test(ship=None, speed_kn=15.0, rudder_steps_deg=DEFAULT_SPIRAL_STEPS_
     rows, starts = [], []
     for leg, rudder in sequence:
         starts.append(t)
-        t, state, held, steady = _hold_until_steady(model, trajectory, t, state, u_c, math.radians(rudder), gear,
+        t, state, held, steady = hold_until_steady(model, trajectory, t, state, u_c, math.radians(rudder), gear,
                                                     window, tol, max_hold, rtol, atol)
         rows.append(_steady_row(leg, rudder, state, held, steady))
     points = pd.DataFrame(rows)
@@ -276,9 +178,11 @@ def _loop_metrics(points, hysteresis_deg_s):
     return metrics, rows
 
 
-def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S,
-                 window_s=None, tol_deg_s=None, max_hold_s=None, sample_s=5.0, rtol=RTOL, atol=ATOL,
-                 environment=None):
+@shared_doc
+def pullout_test(ship: Ship | None = None, speed_kn: float = 15.0, rudder_deg: float = 20.0,
+                 rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, window_s: float | None = None,
+                 tol_deg_s: float | None = None, max_hold_s: float | None = None, sample_s: float = 5.0,
+                 rtol: float = RTOL, atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of the pull-out test, to port (+rudder_deg) and to starboard.
 
     On each side the ship turns steadily with the rudder at +-|rudder_deg| (held until steady, the
@@ -293,30 +197,11 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
     rudder_deg : float, optional
         Size of the rudder angle of the turns in deg, nonzero, at most 35; default 20.
-    rate_deg_s : float or None, optional
-        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
-        instantaneously.
-    window_s : float or None, optional
-        Steadiness window in s (10 to 3600); None, the default, is 6.6 L/V (300 s at 15 kn).
-    tol_deg_s : float or None, optional
-        Steady: the yaw rate stays within this band (deg/s) over the whole window; None, the
-        default, is 1.6e-4 in r' = r L / V (0.0002 deg/s at 15 kn).
-    max_hold_s : float or None, optional
-        A hold not steady after this long (s) is kept with ``steady = False``; None, the default, is
-        450 L/V.
-    sample_s : float, optional
-        Sampling interval of ``series`` in s, 0.01 to 600; default 5.
-    rtol, atol : float, optional
-        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
-        defaults 1e-6 and 1e-8.
-    environment : Environment or None, optional
-        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+    {{hold_settings}}
 
     Returns
     -------
@@ -326,17 +211,14 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
 
     Raises
     ------
-    InputError
-        For an argument outside its range (the message names it, its value and the range), or a
-        trial that cannot be completed with these settings (the message says why).
-    ModelValidityError
-        If the run leaves the model's range of validity (u <= 0).
+    {{trial_raises}}
 
     Examples
     --------
     >>> from maneuverlib import pullout_test
     >>> pullout = pullout_test(rudder_deg=20)
-    >>> pullout.metrics["residual_difference_deg_s"]  # doctest: +SKIP
+    >>> round(pullout.metrics["residual_difference_deg_s"], 3)
+    0.482
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s)
@@ -348,13 +230,13 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
     frames, rows, marks, metrics = [], [], {}, {}
     for side, rudder in (("port", size), ("starboard", -size)):
         approach = Trajectory()
-        t, state, held_turn, steady_turn = _hold_until_steady(model, approach, 0.0, initial_state(u_c), u_c,
+        t, state, held_turn, steady_turn = hold_until_steady(model, approach, 0.0, initial_state(u_c), u_c,
                                                               math.radians(rudder), gear, window, tol, max_hold,
                                                               rtol, atol)
         marks[f"return_{side}"] = mark_at(t, state)
         before = math.degrees(state[2])
         decay = Trajectory()
-        t_end, state, held, steady = _hold_until_steady(model, decay, t, state, u_c, 0.0, gear, window, tol,
+        t_end, state, held, steady = hold_until_steady(model, decay, t, state, u_c, 0.0, gear, window, tol,
                                                         max_hold, rtol, atol)
         frame = decay.frame(sample_s)
         frame.index = pd.Index(frame.index - t, name="t_s")
@@ -375,17 +257,37 @@ def pullout_test(ship=None, speed_kn=15.0, rudder_deg=20.0, rate_deg_s=DEFAULT_R
                        points=pd.DataFrame(rows))
 
 
-def default_reverse_rates_deg_s(speed_kn):
+def default_reverse_rates_deg_s(speed_kn: float) -> tuple[float, ...]:
     """Return the reverse spiral's default yaw rates (deg/s) at speed_kn: DEFAULT_REVERSE_RATES_DEG_S
-    (given at 15 kn) scaled with the speed, so that they are the same turns in r' at every speed."""
+    (given at 15 kn) scaled with the speed, so that they are the same turns in r' at every speed.
+
+    Parameters
+    ----------
+    speed_kn : float
+        Approach (command) speed in knots, 0.5 to 30 kn.
+
+    Returns
+    -------
+    tuple of float
+        The yaw rates in deg/s, to 4 significant digits.
+
+    Examples
+    --------
+    >>> default_reverse_rates_deg_s(7.5)[:3]
+    (-0.14, -0.12, -0.1)
+    """
     factor = validate.speed_kn("speed_kn", speed_kn) / REFERENCE_SPEED_KN
     return tuple(float(f"{x * factor:.4g}") for x in DEFAULT_REVERSE_RATES_DEG_S)
 
 
-def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=None,
-                        rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, gain_s=None, integral_time_s=None,
-                        controller_step_s=None, window_s=None, tol_deg_s=None, max_hold_s=None, sample_s=5.0,
-                        rtol=RTOL, atol=ATOL, environment=None):
+@shared_doc
+def reverse_spiral_test(ship: Ship | None = None, speed_kn: float = 15.0,
+                        yaw_rates_deg_s: Sequence[float] | None = None,
+                        rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S, gain_s: float | None = None,
+                        integral_time_s: float | None = None, controller_step_s: float | None = None,
+                        window_s: float | None = None, tol_deg_s: float | None = None,
+                        max_hold_s: float | None = None, sample_s: float = 5.0, rtol: float = RTOL,
+                        atol: float = ATOL, environment: Environment | None = None) -> TrialResult:
     """Return a TrialResult of the reverse (Bech) spiral: the mean rudder that holds each yaw rate.
 
     ``yaw_rates_deg_s=None`` holds DEFAULT_REVERSE_RATES_DEG_S scaled from 15 kn to speed_kn (the
@@ -403,34 +305,24 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=None,
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
     yaw_rates_deg_s : sequence of float or None, optional
         Target yaw rates in deg/s, at least one, each within +-2; None, the default, is -0.28 to
         0.28 deg/s in 0.04 steps at 15 kn, scaled with the speed.
-    rate_deg_s : float or None, optional
-        Rudder rate of the steering gear in deg/s, 0.001 to 1000; default 2.32. None moves the rudder
-        instantaneously.
+    {{rate_deg_s}}
     gain_s, integral_time_s, controller_step_s : float or None, optional
         The PI controller's gain and integral time (s, 1 to 10^4) and sampling interval (s);
         None, the defaults, are 300 s, 150 s and 10 s at 15 kn, in the ship's own time.
-    window_s : float or None, optional
-        Steadiness window in s (10 to 3600); None, the default, is 6.6 L/V (300 s at 15 kn).
+    {{window_s}}
     tol_deg_s : float or None, optional
-        Steady: the yaw rate stays within this band (deg/s) over the whole window; None, the
-        default, is 1.6e-4 in r' = r L / V (0.0002 deg/s at 15 kn).
-    max_hold_s : float or None, optional
-        A hold not steady after this long (s) is kept with ``steady = False``; None, the default, is
-        450 L/V.
+        Settled: the yaw rate stays this close (deg/s) to its target over the whole window; None,
+        the default, is 1.6e-3 in r' = r L / V (0.002 deg/s at 15 kn).
+    {{max_hold_s}}
     sample_s : float, optional
         Sampling interval of ``series`` in s, 0.01 to 600; default 5.
-    rtol, atol : float, optional
-        Relative (1e-10 to 1e-2) and absolute (1e-14 to 1e-2) tolerances of the integrator (RK45);
-        defaults 1e-6 and 1e-8.
-    environment : Environment or None, optional
-        A uniform current and a steady wind (docs/model.md §15); None, the default, is calm water.
+    {{tolerances}}
+    {{environment}}
 
     Returns
     -------
@@ -440,17 +332,14 @@ def reverse_spiral_test(ship=None, speed_kn=15.0, yaw_rates_deg_s=None,
 
     Raises
     ------
-    InputError
-        For an argument outside its range (the message names it, its value and the range), or a
-        trial that cannot be completed with these settings (the message says why).
-    ModelValidityError
-        If the run leaves the model's range of validity (u <= 0).
+    {{trial_raises}}
 
     Examples
     --------
     >>> from maneuverlib import reverse_spiral_test
     >>> reverse = reverse_spiral_test(yaw_rates_deg_s=[-0.2, 0.0, 0.2])
-    >>> reverse.metrics["rudder_deg"]  # doctest: +SKIP
+    >>> [round(x, 2) for x in reverse.metrics["rudder_deg"]]
+    [-3.37, -0.87, 1.48]
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     window, tol, max_hold = steadiness(ship, u_c, window_s, tol_deg_s, max_hold_s, tol_prime=REVERSE_TOL_PRIME)

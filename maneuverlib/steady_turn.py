@@ -18,6 +18,7 @@ from scipy.optimize import brentq, fsolve
 
 from . import validate
 from .abs_model import prepare
+from .docstrings import shared_doc
 from .ship import Ship, ship_or_default
 from .units import knots_to_m_s
 
@@ -167,6 +168,7 @@ def _rudder_crossings(model, u_c, walk, target):
     return tuple(rates)
 
 
+@shared_doc
 def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
                       yaw_rates_deg_s: Sequence[float] | None = None,
                       max_rudder_deg: float = 35.0) -> SteadyTurnCurve:
@@ -181,10 +183,8 @@ def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
     yaw_rates_deg_s : sequence of float or None, optional
         Yaw rates (deg/s, each within +-2) to tabulate; None, the default, walks out on both sides
         until the rudder passes ``max_rudder_deg`` or no steady turn exists.
@@ -266,6 +266,7 @@ class NeutralRudder:
     v_m_s: float
 
 
+@shared_doc
 def neutral_rudder(ship: Ship | None = None, speed_kn: float = 15.0) -> NeutralRudder:
     """Return the NeutralRudder of the steady straight course (r = 0) at command speed_kn.
 
@@ -274,10 +275,8 @@ def neutral_rudder(ship: Ship | None = None, speed_kn: float = 15.0) -> NeutralR
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
 
     Returns
     -------

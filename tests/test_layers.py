@@ -1,7 +1,7 @@
 """The house's import graph: no cycle, no import back up a layer, no private name taken from another module.
 
 Layers, bottom up: the physics (``maneuverlib/*.py`` and ``maneuverlib/records/``), ``teach/``,
-``course/``, and the entry points (``__init__``, ``cli``, ``__main__``). Every import counts, also
+``course/``, and the entry points (``__init__``, ``cli/``, ``__main__``). Every import counts, also
 one inside a function.
 """
 import ast
@@ -26,7 +26,7 @@ MODULES = {_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
 
 def layer(module):
     """Return the layer of a module: 0 physics, 1 teach, 2 course, 3 entry points."""
-    if module in ENTRY:
+    if module in ENTRY or module.startswith("maneuverlib.cli."):
         return 3
     if module.startswith("maneuverlib.course"):
         return 2

@@ -6,7 +6,15 @@ import math
 
 import pytest
 
-from maneuverlib import cli, pullout_test, reverse_spiral_test, spiral_test, stability_trials, steady_turn_curve
+from maneuverlib import (
+    cli,
+    pullout_test,
+    reverse_spiral_test,
+    spiral_test,
+    stability_trials,
+    steady_hold,
+    steady_turn_curve,
+)
 from maneuverlib.ship import load_ship
 from maneuverlib.units import knots_to_m_s
 
@@ -96,7 +104,7 @@ def test_a_trial_that_cannot_become_steady_in_its_time_limit_says_so(capsys, mon
     window = stability_trials.steadiness(SHIP, knots_to_m_s(15.0))[0]
     result = pullout_test(SHIP, max_hold_s=window)  # one window: the rudder is still moving in it
     assert result.metrics["unsteady_points"] == 2 and not result.points.steady.any()
-    monkeypatch.setattr(stability_trials, "MAX_HOLD_LV", 1.0)
+    monkeypatch.setattr(steady_hold, "MAX_HOLD_LV", 1.0)
     assert cli.main(["pullout", "--json"]) == 1
     assert capsys.readouterr().err.strip() == (
         "python -m maneuverlib pullout: warning: 2 of 2 sides did not become steady within max_hold_s = 299 s; "

@@ -1,0 +1,48 @@
+"""The command line: `python -m maneuverlib SUBCOMMAND [options]` (see --help).
+
+The subcommands come in families, a module each: :mod:`.trials` (the exercises and trials),
+:mod:`.records` (`evaluate`, Assignment M1) and :mod:`.course` (the course tooling); :mod:`.options`
+holds what they share.
+"""
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+
+from . import course, records, trials
+from .options import Parser
+
+__all__ = ["build_parser", "main"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the argument parser with every subcommand."""
+    parser = Parser(prog="python -m maneuverlib",
+                    description="The ship-maneuverability course from the command line. "
+                                "Positive rudder turns the ship to port.")
+    sub = parser.add_subparsers(dest="command", metavar="SUBCOMMAND", parser_class=Parser)
+    sub.required = True
+
+    def add(name: str, func: Callable, help_text: str) -> argparse.ArgumentParser:
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        p.set_defaults(func=func)
+        p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+        return p
+
+    trials.add_commands(add)
+    records.add_commands(add)
+    course.add_commands(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    args.prog_name = parser.prog
+    try:
+        code = args.func(args)
+    except (ValueError, KeyError, FileNotFoundError) as error:  # InputError (every refusal) is a ValueError
+        message = error.args[0] if error.args else str(error)
+        print(f"{parser.prog} {args.command}: error: {message}", file=sys.stderr)
+        return 2
+    return code or 0
