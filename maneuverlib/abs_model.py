@@ -138,7 +138,7 @@ class Model:
     """A ship prepared for simulation: everything that does not depend on the state is computed
     once, here - the inverse mass matrix, the prime-force function and the force scale."""
 
-    ship: object
+    ship: "Ship"
     inverse_mass: tuple  # row-major 3x3, as plain floats for a fast right-hand side
     mass_kg: float
     scale_per_u2: float  # force_scale(ship, 1.0): times u^2, a prime force becomes a force in N

@@ -1,130 +1,65 @@
-"""A heading autopilot (docs/model.md §16): PID on the heading, through the rate-limited steering gear.
+"""A heading autopilot (docs/model.md §16): the trial that flies the heading PID through the
+rate-limited steering gear, in a wind and a current.
 
-The controller, in the course's rudder sign (positive rudder turns to port), with the heading
-error e = psi - psi_d wrapped to (-180, 180] deg:
-
-    delta_c = Kp e + Kd r + Ki integral(e dt),   clipped to the gear's limit (35 deg)
-
-and the integral is held while the command is clipped or the error is larger than
-INTEGRATION_BAND_DEG: conditional integration (K. J. Astrom and T. Hagglund, Advanced PID Control,
-ISA 2006, ch. 3.5), the anti-windup that keeps a course change from winding the integral up.
 A sampled controller, as a ship's autopilot is: every ``step_s`` it sets a new command, and the
-steering gear (docs/model.md §6) moves the rudder towards it at its rate.
-
-Tuning: pole placement on the first-order Nomoto model T r' + r = K delta that notebook 03
-identifies (T. I. Fossen, Handbook of Marine Craft Hydrodynamics and Motion Control, 2nd ed.,
-Wiley 2021, ch. 15, motion control systems: PID pole placement for the Nomoto model). The closed loop
-T psi'' + (1 - K Kd) psi' - K Kp (psi - psi_d) = 0 gets the natural frequency w_n and damping zeta:
-
-    Kp = -T w_n^2 / K,   Kd = (1 - 2 zeta w_n T) / K,   Ki = w_n Kp / 10.
-
-For the course-unstable VLCC T < 0: without Kd the damping term 1/T is negative whatever Kp is.
+steering gear (docs/model.md §6) moves the rudder towards it at its rate. The controller and its
+tuning on Nomoto's model live in :mod:`maneuverlib.heading_pid`, the steady straight course in a
+wind (solved, not simulated) in :mod:`maneuverlib.steady_course`; both are importable from here.
 """
 import functools
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
 
 import numpy as np
 from scipy.integrate import RK45, OdeSolution
-from scipy.optimize import brentq, fsolve
+from scipy.optimize import brentq
 
 from . import validate
-from .abs_model import ModelValidityError, hull_forces, prepare
-from .environment import EnvironmentModel
-from .linear import nomoto
+from .abs_model import ModelValidityError
+from .docstrings import shared_doc
+from .environment import Environment, EnvironmentModel
+from .heading_pid import (
+    DEFAULT_DAMPING,
+    DEFAULT_NATURAL_FREQUENCY_RAD_S,
+    INTEGRATION_BAND_DEG,
+    INTEGRATION_BAND_RAD,
+    TARGET_HEADING_RANGE_DEG,
+    PIDGains,
+    check_gains,
+    closed_loop_poles,
+    nomoto_gains,
+    pid_step,
+    wrap_rad,
+)
 from .results import TrialResult
-from .ship import ship_or_default
+from .ship import Ship
 from .sideslip import reference_resistance
 from .simulate import ATOL, RTOL, U_MIN_M_S, StepOutput, Trajectory
+from .steady_course import SteadyCourse, extra_thrust_n, steady_course, wind_for_drift
 from .trial_base import environment_setting, initial_state, trial_setup
-from .units import DEFAULT_RUDDER_RATE_DEG_S, KNOT_M_S, knots_to_m_s
-from .wind import wind_loads
+from .units import DEFAULT_RUDDER_RATE_DEG_S, KNOT_M_S
 
-# Fossen recommends 0.8 <= zeta <= 1; w_n sets how fast the heading answers. At 0.03 rad/s the
-# VLCC at 15 kn gets Kp = 6 (6 deg of rudder per deg of error): course changes of 20 and 90 deg
-# settle in about 300 s with overshoots under 0.5 deg, and the gear's rate keeps up.
-DEFAULT_NATURAL_FREQUENCY_RAD_S = 0.03
-DEFAULT_DAMPING = 1.0
+# What the module offers: the trial, its verdict, and (from the modules it is built on) the
+# controller, its tuning and the steady course in a wind.
+__all__ = ["autopilot_test", "holds_heading", "PIDGains", "nomoto_gains", "closed_loop_poles", "pid_step",
+           "wrap_rad", "SteadyCourse", "steady_course", "wind_for_drift", "extra_thrust_n",
+           "DEFAULT_NATURAL_FREQUENCY_RAD_S", "DEFAULT_DAMPING", "DEFAULT_STEP_S", "INTEGRATION_BAND_DEG",
+           "INTEGRATION_BAND_RAD", "TARGET_HEADING_RANGE_DEG", "HOLD_TOLERANCE_DEG"]
+
 DEFAULT_STEP_S = 2.0  # the controller's sampling period: w_n * step = 0.06, fast against the loop
-# The integral acts only within this heading error: a 3 deg band left course changes with
-# overshoots of 0.1-0.35 deg; integrating all along a 20 deg change overshot by 2.4 deg.
-INTEGRATION_BAND_DEG = 3.0
-INTEGRATION_BAND_RAD = math.radians(INTEGRATION_BAND_DEG)
 SETTLING_BAND = 0.02  # settled within 2 % of the heading change, as python-control's step_info
-TARGET_HEADING_RANGE_DEG = (-180.0, 180.0)
-FREQUENCY_RANGE_RAD_S = (1e-3, 0.5)
-DAMPING_RANGE = (0.1, 3.0)
 STEP_RANGE_S = (0.1, 30.0)
 HOLD_TOLERANCE_DEG = 0.5  # the course-keeping test: the heading held within this
 
 
-@dataclass(frozen=True)
-class PIDGains:
-    """Gains of the heading PID in the course's sign: rudder (rad) per heading error (rad), per
-    yaw rate (rad/s) and per integral of the error (rad s)."""
-
-    kp: float
-    kd_s: float
-    ki_per_s: float
-
-
-def nomoto_gains(ship=None, speed_kn=15.0, natural_frequency_rad_s=DEFAULT_NATURAL_FREQUENCY_RAD_S,
-                 damping=DEFAULT_DAMPING):
-    """Return the PIDGains placing the closed loop of the first-order Nomoto model at w_n, zeta."""
-    ship = ship_or_default(ship)
-    speed = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
-    wn = validate.in_range("natural_frequency_rad_s", natural_frequency_rad_s, *FREQUENCY_RANGE_RAD_S, "rad/s")
-    zeta = validate.in_range("damping", damping, *DAMPING_RANGE)
-    constants = nomoto(ship).in_seconds(speed, ship.L_m)
-    K, T = constants.K_per_s, constants.T_s
-    kp = -T * wn**2 / K
-    return PIDGains(kp=kp, kd_s=(1.0 - 2.0 * zeta * wn * T) / K, ki_per_s=wn * kp / 10.0)
-
-
-def closed_loop_poles(ship=None, speed_kn=15.0, gains=None, order=1):
-    """Return the roots (1/s) of the PD loop on Nomoto's model of the given order (1 or 2).
-
-    First order: T s^2 + (1 - K Kd) s - K Kp = 0. Second order, r/delta = K (1 + T3 s) /
-    ((1 + T1 s)(1 + T2 s)): T1 T2 s^3 + (T1 + T2 - K Kd T3) s^2 + (1 - K Kp T3 - K Kd) s - K Kp = 0.
-    """
-    ship = ship_or_default(ship)
-    gains = nomoto_gains(ship, speed_kn) if gains is None else _check_gains(gains)
-    order = validate.integer("order", order, 1, 2)
-    c = nomoto(ship).in_seconds(knots_to_m_s(validate.speed_kn("speed_kn", speed_kn)), ship.L_m)
-    K, kp, kd = c.K_per_s, gains.kp, gains.kd_s
-    if order == 1:
-        return np.roots([c.T_s, 1.0 - K * kd, -K * kp])
-    return np.roots([c.T1_s * c.T2_s, c.T1_s + c.T2_s - K * kd * c.T3_s, 1.0 - K * kp * c.T3_s - K * kd, -K * kp])
-
-
-def pid_step(gains, error_rad, yaw_rate_rad_s, integral_rad_s, dt_s, limit_rad):
-    """Return (command in rad, next integral in rad s): one step of the clipped PID, no wind-up."""
-    command = gains.kp * error_rad + gains.kd_s * yaw_rate_rad_s + gains.ki_per_s * integral_rad_s
-    if abs(command) >= limit_rad:
-        return math.copysign(limit_rad, command), integral_rad_s
-    if abs(error_rad) > INTEGRATION_BAND_RAD:
-        return command, integral_rad_s
-    return command, integral_rad_s + error_rad * dt_s
-
-
-def wrap_rad(angle):
-    """Return angle (rad) wrapped to [-pi, pi)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def _check_gains(gains):
-    """Return gains, or raise InputError unless it is a PIDGains of finite numbers."""
-    if not isinstance(gains, PIDGains):
-        raise validate.InputError(f"gains must be a PIDGains(kp, kd_s, ki_per_s) or None, got {validate.shown(gains)}")
-    for name in ("kp", "kd_s", "ki_per_s"):
-        validate.in_range(f"gains.{name}", getattr(gains, name), -1e6, 1e6)
-    return gains
-
-
-def autopilot_test(ship=None, speed_kn=15.0, heading_deg=0.0, duration_s=1000.0, environment=None,
-                   gains=None, natural_frequency_rad_s=DEFAULT_NATURAL_FREQUENCY_RAD_S,
-                   damping=DEFAULT_DAMPING, rate_deg_s=DEFAULT_RUDDER_RATE_DEG_S, step_s=DEFAULT_STEP_S,
-                   controller=pid_step, sample_s=1.0, rtol=RTOL, atol=ATOL):
+@shared_doc
+def autopilot_test(ship: Ship | None = None, speed_kn: float = 15.0, heading_deg: float = 0.0,
+                   duration_s: float = 1000.0, environment: Environment | None = None,
+                   gains: PIDGains | None = None,
+                   natural_frequency_rad_s: float = DEFAULT_NATURAL_FREQUENCY_RAD_S,
+                   damping: float = DEFAULT_DAMPING, rate_deg_s: float | None = DEFAULT_RUDDER_RATE_DEG_S,
+                   step_s: float = DEFAULT_STEP_S, controller: Callable[..., tuple[float, float]] = pid_step,
+                   sample_s: float = 1.0, rtol: float = RTOL, atol: float = ATOL) -> TrialResult:
     """Return a TrialResult of the autopilot holding heading_deg from a straight run due north.
 
     ``heading_deg = 0`` is course keeping (in the environment's wind and current); any other value
@@ -137,6 +72,48 @@ def autopilot_test(ship=None, speed_kn=15.0, heading_deg=0.0, duration_s=1000.0,
     resistance R = -a_2 (rho/2) L^2 u^2, as notebook 05), ``rudder_at_limit_pct`` (share of that
     time with the rudder at its limit); of a course change ``overshoot_deg`` and
     ``settling_time_s`` (within 2 % of the change for good), NaN for course keeping.
+
+    Parameters
+    ----------
+    {{ship}}
+    {{speed_kn}}
+    heading_deg : float, optional
+        The heading to hold in deg from the start's (north), -180 to 180, positive to starboard;
+        default 0 (course keeping).
+    duration_s : float, optional
+        Length of the run in s, 60 to 36000; default 1000.
+    {{environment}}
+    gains : PIDGains or None, optional
+        The PID's gains; None, the default, tunes them on Nomoto's model (:func:`nomoto_gains`).
+    natural_frequency_rad_s, damping : float, optional
+        The tuning's w_n (rad/s, 0.001 to 0.5; default 0.03) and zeta (0.1 to 3; default 1), used
+        when gains is None.
+    {{rate_deg_s}}
+    step_s : float, optional
+        The controller's sampling period in s, 0.1 to 30; default 2.
+    controller : callable, optional
+        ``controller(gains, error_rad, yaw_rate_rad_s, integral_rad_s, dt_s, limit_rad)`` returning
+        (command in rad within the limit, next integral); default :func:`pid_step`.
+    sample_s : float, optional
+        Sampling interval of ``series`` in s, 0.01 to 600; default 1.
+    {{tolerances}}
+
+    Returns
+    -------
+    TrialResult
+        ``kind`` "autopilot"; ``metrics`` as above; ``settings`` with the gains; ``turn_side`` ""
+        for course keeping, else the side of the course change.
+
+    Raises
+    ------
+    {{trial_raises}}
+
+    Examples
+    --------
+    >>> from maneuverlib.autopilot import autopilot_test
+    >>> change = autopilot_test(heading_deg=20.0)
+    >>> round(change.metrics["overshoot_deg"], 2) < 0.5
+    True
     """
     ship, model, u_c, gear = trial_setup(ship, speed_kn, rate_deg_s, environment)
     target_deg = validate.in_range("heading_deg", heading_deg, *TARGET_HEADING_RANGE_DEG, "deg")
@@ -144,7 +121,7 @@ def autopilot_test(ship=None, speed_kn=15.0, heading_deg=0.0, duration_s=1000.0,
     dt = validate.in_range("step_s", step_s, *STEP_RANGE_S, "s")
     validate.sample_s("sample_s", sample_s, duration)
     rtol, atol = validate.tolerances(rtol, atol)
-    gains = _check_gains(nomoto_gains(ship, speed_kn, natural_frequency_rad_s, damping) if gains is None else gains)
+    gains = check_gains(nomoto_gains(ship, speed_kn, natural_frequency_rad_s, damping) if gains is None else gains)
     if not callable(controller):
         raise validate.InputError(f"controller must be a function like autopilot.pid_step, "
                                   f"got {validate.shown(controller)}")
@@ -284,110 +261,21 @@ def _course_change_metrics(trajectory, target, duration):
     return {"overshoot_deg": math.degrees(max(float(past.max()), 0.0)), "settling_time_s": float(settling)}
 
 
-def extra_thrust_n(model, state, u_c):
-    """Return (extra thrust, wind's share) in N at a state: the surge force that the drift, the rudder
-    and the wind take from the ship, against a straight run at the same u and propeller setting."""
-    ship = model.ship
-    u, v, r, delta = (float(x) for x in (state[0], state[1], state[2], state[6]))
-    straight = hull_forces(ship, u, 0.0, 0.0, 0.0, u_c)[0]
-    actual = hull_forces(ship, u, v, r, delta, u_c)[0] + ship.mass_kg * v * r
-    wind_x = model.wind_body_loads(state)[0] if isinstance(model, EnvironmentModel) and model.loads else 0.0
-    return float(straight - actual - wind_x), float(-wind_x)
+def holds_heading(result: TrialResult, tolerance_deg: float = HOLD_TOLERANCE_DEG) -> tuple[bool, str]:
+    """Return (True, text) if an autopilot run held its heading within tolerance_deg, else (False, why).
 
+    Parameters
+    ----------
+    result : TrialResult
+        An :func:`autopilot_test` run.
+    tolerance_deg : float, optional
+        The largest heading error allowed over the last tenth of the run, in deg; default 0.5.
 
-@dataclass(frozen=True)
-class SteadyCourse:
-    """A straight course held in a steady wind and current (r = 0): the state and what holds it."""
-
-    u_m_s: float
-    v_m_s: float
-    rudder_deg: float
-    command_speed_kn: float
-    wind_kn: float
-    extra_thrust_n: float
-    resistance_n: float
-
-    @property
-    def drift_deg(self):
-        """The drift angle atan2(-v, u) in deg (positive: drifting to port)."""
-        return math.degrees(math.atan2(-self.v_m_s, self.u_m_s))
-
-    @property
-    def speed_kn(self):
-        """The speed through the water in kn."""
-        return math.hypot(self.u_m_s, self.v_m_s) / KNOT_M_S
-
-    @property
-    def extra_thrust_pct(self):
-        """The extra thrust in % of the resistance R at u (as notebook 05 measures its penalty)."""
-        return 100.0 * self.extra_thrust_n / self.resistance_n
-
-
-def _accelerations(model, u, v, delta, psi, u_c):
-    """Return (u_dot, v_dot, r_dot) of model at r = 0 and heading psi (rad)."""
-    return model.rhs(0.0, np.array([u, v, 0.0, 0.0, 0.0, psi, delta]), u_c, 0.0)[:3]
-
-
-def _solve(residual, guess, what):
-    """Return fsolve's solution of residual from guess, or raise InputError naming what failed."""
-    try:
-        solution, _, ok, message = fsolve(residual, guess, full_output=True, xtol=1e-12)
-    except ModelValidityError:  # the iteration went astern: no straight course ahead exists nearby
-        ok, message = 0, "the search reached u <= 0, where the model ends"
-    if ok != 1 or max(abs(x) for x in residual(solution)) > 1e-6:
-        raise validate.InputError(f"no steady straight course found ({what}): {message}")
-    return solution
-
-
-def steady_course(ship=None, speed_kn=15.0, heading_deg=0.0, environment=None):
-    """Return the SteadyCourse at command speed_kn on heading_deg in environment (solved, not simulated)."""
-    ship, model, u_c, _ = trial_setup(ship, speed_kn, None, environment)
-    psi = math.radians(validate.in_range("heading_deg", heading_deg, *TARGET_HEADING_RANGE_DEG, "deg"))
-    scale = np.array([100 / u_c, 100 / u_c, 100 * ship.L_m / u_c])
-
-    def residual(x):
-        return list(_accelerations(model, x[0] * u_c, x[1] * u_c, x[2], psi, u_c) * scale)
-
-    x = _solve(residual, [1.0, 0.0, 0.0], f"speed_kn = {speed_kn!r}, heading_deg = {heading_deg!r}")
-    u, v, delta = x[0] * u_c, x[1] * u_c, x[2]
-    state = np.array([u, v, 0.0, 0.0, 0.0, psi, delta])
-    wind = 0.0 if environment is None else environment.wind_kn
-    return SteadyCourse(u, v, math.degrees(delta), speed_kn, wind, extra_thrust_n(model, state, u_c)[0],
-                        reference_resistance(ship, u))
-
-
-def wind_for_drift(ship=None, speed_kn=15.0, drift_deg=15.0, wind_from_deg=90.0):
-    """Return the SteadyCourse of a ship heading north at u = speed_kn with drift_deg of drift, held
-    by a true wind from wind_from_deg: the wind speed, rudder and propeller command solved for.
-
-    As in notebook 05 the drift is set by v = -u tan(drift). The wind found may exceed any wind at
-    sea (environment.MAX_WIND_KN): it is what the wind-load model says, not a trial's input.
+    Returns
+    -------
+    tuple of (bool, str)
+        The verdict and a sentence saying it (with the reason when the heading is not held).
     """
-    ship = ship_or_default(ship)
-    u = knots_to_m_s(validate.speed_kn("speed_kn", speed_kn))
-    beta = math.radians(validate.in_range("drift_deg", drift_deg, -30.0, 30.0, "deg"))
-    frm = math.radians(validate.in_range("wind_from_deg", wind_from_deg, 0.0, 360.0, "deg"))
-    v = -u * math.tan(beta)
-    base, loads = prepare(ship), wind_loads(ship)
-    scale = np.array([100 / u, 100 / u, 100 * ship.L_m / u])
-
-    def model_for(wind_m_s):
-        return EnvironmentModel(base=base, current_n=0.0, current_e=0.0, wind_n=-wind_m_s * math.cos(frm),
-                                wind_e=-wind_m_s * math.sin(frm), loads=loads)
-
-    def residual(x):
-        return list(_accelerations(model_for(x[0] * u), u, v, x[1], 0.0, x[2] * u) * scale)
-
-    what = f"drift_deg = {drift_deg!r} at speed_kn = {speed_kn!r} with the wind from {wind_from_deg!r} deg"
-    x = _solve(residual, [5.0, 0.0, 1.05], what)
-    wind_m_s, delta, u_c = x[0] * u, x[1], x[2] * u
-    state = np.array([u, v, 0.0, 0.0, 0.0, 0.0, delta])
-    return SteadyCourse(u, v, math.degrees(delta), u_c / KNOT_M_S, wind_m_s / KNOT_M_S,
-                        extra_thrust_n(model_for(wind_m_s), state, u_c)[0], reference_resistance(ship, u))
-
-
-def holds_heading(result, tolerance_deg=HOLD_TOLERANCE_DEG):
-    """Return (True, text) if an autopilot run held its heading within tolerance_deg, else (False, why)."""
     m = result.metrics
     error = m["heading_error_deg"]
     if error <= tolerance_deg:
@@ -397,4 +285,3 @@ def holds_heading(result, tolerance_deg=HOLD_TOLERANCE_DEG):
                        f"the last tenth of the run and the error is {error:.2f} deg")
     return False, (f"does not hold the heading within {tolerance_deg:g} deg: error {error:.2f} deg over the last "
                    f"tenth of the run (a longer duration_s or other gains may settle it)")
-

@@ -17,11 +17,16 @@ model, and the load grows from zero with the wind.
 ``environment=None`` (every trial's default) is the calm model itself, bit for bit.
 """
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
 
 from . import validate
+from .abs_model import Model
 from .units import knots_to_m_s
-from .wind import wind_loads
+from .wind import WindLoads, wind_loads
 
 MAX_WIND_KN = 100.0    # beyond any sustained wind at sea (hurricane force, Beaufort 12, is 64 kn)
 MAX_CURRENT_KN = 10.0  # the strongest tidal streams; a trial also needs it slower than the ship
@@ -44,22 +49,39 @@ class Environment:
         validate.in_range("wind_from_deg", self.wind_from_deg, *DIRECTION_RANGE_DEG, "deg")
 
     @property
-    def current_north_east_m_s(self):
+    def current_north_east_m_s(self) -> tuple[float, float]:
         """The current's velocity over ground (north, east) in m/s."""
         c, to = knots_to_m_s(self.current_kn), math.radians(self.current_to_deg)
         return c * math.cos(to), c * math.sin(to)
 
     @property
-    def wind_north_east_m_s(self):
+    def wind_north_east_m_s(self) -> tuple[float, float]:
         """The wind's velocity over ground (north, east) in m/s: it blows towards from + 180 deg."""
         w, frm = knots_to_m_s(self.wind_kn), math.radians(self.wind_from_deg)
         return -w * math.cos(frm), -w * math.sin(frm)
 
 
-def environment_or_none(environment, speed_kn=None):
+def environment_or_none(environment: Environment | None, speed_kn: float | None = None) -> Environment | None:
     """Return environment (an Environment or None), checked against the trial's command speed.
 
     A current as fast as the ship or faster is refused: the ship could not stem it.
+
+    Parameters
+    ----------
+    environment : Environment or None
+        The current and the wind; None is calm water.
+    speed_kn : float or None, optional
+        The trial's command speed in kn; None, the default, skips the current's check against it.
+
+    Returns
+    -------
+    Environment or None
+        ``environment`` itself.
+
+    Raises
+    ------
+    InputError
+        If environment is neither an Environment nor None, or its current is not slower than the ship.
     """
     if environment is None:
         return None
@@ -77,21 +99,34 @@ class EnvironmentModel:
     """A prepared Model (abs_model.prepare) in a current and a wind: the calm right-hand side plus
     the wind's accelerations and the current's drift of the track."""
 
-    base: object
+    base: Model
     current_n: float
     current_e: float
     wind_n: float
     wind_e: float
-    loads: object  # wind.WindLoads, or None without wind
+    loads: WindLoads | None  # None without wind
 
-    def __getattr__(self, name):
+    def __getattr__(self, name: str) -> Any:
         # Everything else (ship, L_m, mass_kg, ...) is the calm model's.
         if name == "base":
             raise AttributeError(name)
         return getattr(self.base, name)
 
-    def wind_body_loads(self, state):
-        """Return the wind's (X, Y, N) in N, N, N m at a state: the relative-wind load minus the still-air one."""
+    def wind_body_loads(self, state: np.ndarray | Sequence[float]) -> tuple[float, float, float]:
+        """Return the wind's (X, Y, N) in N, N, N m at a state: the relative-wind load minus the still-air one.
+
+        Parameters
+        ----------
+        state : sequence of float
+            (u, v, r, x0, y0, psi, delta): m/s, rad/s, m and rad.
+
+        Returns
+        -------
+        tuple of float
+            X (N), Y (N), N (N m) in body axes.
+        """
+        if self.loads is None:  # no wind: no load
+            return 0.0, 0.0, 0.0
         u, v, psi = state[0], state[1], state[5]
         cos_psi, sin_psi = math.cos(psi), math.sin(psi)
         # The ship over ground, in body axes: its velocity through the water plus the current.
@@ -103,8 +138,25 @@ class EnvironmentModel:
         x0, y0, n0 = self.loads.body_loads(-ug, -vg)
         return x1 - x0, y1 - y0, n1 - n0
 
-    def rhs(self, t, state, u_c, delta_rate):
-        """Return d(state)/dt: the calm model's, with the wind's loads and the current's drift added."""
+    def rhs(self, t: float, state: np.ndarray, u_c: float, delta_rate: float) -> np.ndarray:
+        """Return d(state)/dt: the calm model's, with the wind's loads and the current's drift added.
+
+        Parameters
+        ----------
+        t : float
+            Time in s.
+        state : numpy.ndarray
+            (u, v, r, x0, y0, psi, delta): m/s, rad/s, m and rad.
+        u_c : float
+            Command speed in m/s.
+        delta_rate : float
+            The steering gear's rudder rate in rad/s.
+
+        Returns
+        -------
+        numpy.ndarray
+            The seven derivatives, SI and rad.
+        """
         d = self.base.rhs(t, state, u_c, delta_rate)
         if self.loads is not None:
             fx, fy, fn = self.wind_body_loads(state)
@@ -117,8 +169,26 @@ class EnvironmentModel:
         return d
 
 
-def prepare_in(model, environment):
-    """Return model (abs_model.prepare(ship)) in environment: the model itself when environment is None."""
+def prepare_in(model: Model, environment: Environment | None) -> Model | EnvironmentModel:
+    """Return model (abs_model.prepare(ship)) in environment: the model itself when environment is None.
+
+    Parameters
+    ----------
+    model : Model
+        The prepared calm model, ``abs_model.prepare(ship)``.
+    environment : Environment or None
+        The current and the wind; None is calm water.
+
+    Returns
+    -------
+    Model or EnvironmentModel
+        ``model`` itself in calm water, else the model in the current and the wind.
+
+    Raises
+    ------
+    InputError
+        If there is a wind and the ship has no windage.
+    """
     if environment is None:
         return model
     # Only a wind needs the ship's windage.
@@ -128,9 +198,24 @@ def prepare_in(model, environment):
     return EnvironmentModel(base=model, current_n=cn, current_e=ce, wind_n=wn, wind_e=we, loads=loads)
 
 
-def through_water(model, t, x0, y0) -> tuple[float, float]:
+def through_water(model: Model | EnvironmentModel, t: float, x0: float, y0: float) -> tuple[float, float]:
     """Return the position (m) relative to the water at t (s): the ground position minus the drift
-    the current has given since t = 0; unchanged without a current."""
+    the current has given since t = 0; unchanged without a current.
+
+    Parameters
+    ----------
+    model : Model or EnvironmentModel
+        The model the run was made with.
+    t : float
+        Time since the start in s.
+    x0, y0 : float
+        Position over ground in m (north, east).
+
+    Returns
+    -------
+    tuple of float
+        (x, y) in m relative to the water that was at the start point at t = 0.
+    """
     if not isinstance(model, EnvironmentModel):
         return x0, y0
     return x0 - model.current_n * t, y0 - model.current_e * t

@@ -15,6 +15,8 @@ one from starboard (the regression knows one side only).
 """
 import math
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 
@@ -113,8 +115,30 @@ class Windage:
     rho_air_kg_m3: float
 
 
-def read_windage(table, sources, path):
-    """Return the Windage of a ship file's [windage] table (each entry {value, unit, source})."""
+def read_windage(table: dict, sources: dict, path: str | Path) -> Windage:
+    """Return the Windage of a ship file's [windage] table (each entry {value, unit, source}).
+
+    Parameters
+    ----------
+    table : dict
+        The file's [windage] table: A_L, A_T, A_SS (m^2), S, C (m), M (1) and rho_air (kg/m^3), each
+        ``{value, unit, source}`` within its plausible range (``WINDAGE_KEYS``).
+    sources : dict
+        The file's [sources] table: every entry's source must be listed there.
+    path : str or Path
+        The file, named in every refusal.
+
+    Returns
+    -------
+    Windage
+        The above-water geometry and the air density.
+
+    Raises
+    ------
+    InputError
+        For a missing or unknown key, a wrong unit, a value outside its range, an unlisted source,
+        or A_SS larger than A_L (the message names the file, the key and the value).
+    """
     check_keys(table, tuple(WINDAGE_KEYS), path, "windage")
     fields = {}
     for key, (field, unit, low, high) in WINDAGE_KEYS.items():
@@ -129,15 +153,41 @@ def read_windage(table, sources, path):
     return Windage(**fields)
 
 
-def regression_parameters(windage, L_m, B_m):
-    """Return Isherwood's parameters (2A_L/L^2, 2A_T/B^2, L/B, S/L, C/L, M, A_SS/A_L) as a tuple."""
+def regression_parameters(windage: Windage, L_m: float, B_m: float) -> tuple[float, ...]:
+    """Return Isherwood's parameters (2A_L/L^2, 2A_T/B^2, L/B, S/L, C/L, M, A_SS/A_L) as a tuple.
+
+    Parameters
+    ----------
+    windage : Windage
+        The ship's above-water geometry.
+    L_m, B_m : float
+        Length and beam in m (> 0).
+
+    Returns
+    -------
+    tuple of float
+        The seven nondimensional parameters, in that order.
+    """
     w = windage
     return (2 * w.lateral_area_m2 / L_m**2, 2 * w.frontal_area_m2 / B_m**2, L_m / B_m, w.perimeter_m / L_m,
             w.centroid_from_bow_m / L_m, w.masts, w.superstructure_area_m2 / w.lateral_area_m2)
 
 
-def coefficient_table(windage, L_m, B_m):
-    """Return (C_X, C_Y, C_N): arrays over ISHERWOOD_ANGLES_DEG of Isherwood's coefficients."""
+def coefficient_table(windage: Windage, L_m: float, B_m: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Return (C_X, C_Y, C_N): arrays over ISHERWOOD_ANGLES_DEG of Isherwood's coefficients.
+
+    Parameters
+    ----------
+    windage : Windage
+        The ship's above-water geometry.
+    L_m, B_m : float
+        Length and beam in m (> 0).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        C_X, C_Y and C_N at the relative wind angles 0, 10, ..., 180 deg (19 values each).
+    """
     al, at, lb, sl, cl, m, ss = regression_parameters(windage, L_m, B_m)
     cx = np.array(ISHERWOOD_A) @ np.array([1.0, al, at, lb, sl, cl, m])
     cy = np.array(ISHERWOOD_B) @ np.array([1.0, al, at, lb, sl, cl, ss])
@@ -156,11 +206,21 @@ class WindLoads:
     q_factor_yn: float  # rho_air / 2 * A_L
     L_m: float
 
-    def body_loads(self, ua, va):
+    def body_loads(self, ua: float, va: float) -> tuple[float, float, float]:
         """Return (X, Y, N) in N, N, N m from the relative wind (ua, va) in m/s, body axes.
 
         (ua, va) is the air's velocity relative to the ship (x forward, y to starboard); the wind
         comes from gamma = atan2(-va, -ua): 0 ahead, +90 deg the starboard beam.
+
+        Parameters
+        ----------
+        ua, va : float
+            The relative wind's components in m/s, body axes.
+
+        Returns
+        -------
+        tuple of float
+            X (N, positive forward), Y (N, positive to starboard), N (N m, positive bow to starboard).
         """
         v2 = ua * ua + va * va
         if v2 == 0.0:
@@ -178,8 +238,36 @@ class WindLoads:
                 -side * cn * self.q_factor_yn * v2 * self.L_m)
 
 
-def wind_loads(ship):
-    """Return the WindLoads of ship, or raise InputError if its data file has no [windage]."""
+class ShipWithWindage(Protocol):
+    """What :func:`wind_loads` reads of a ``ship.Ship`` (ship.py reads its windage with this module,
+    so this one does not import it)."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def L_m(self) -> float: ...
+    @property
+    def B_m(self) -> float: ...
+
+
+def wind_loads(ship: ShipWithWindage) -> WindLoads:
+    """Return the WindLoads of ship, or raise InputError if its data file has no [windage].
+
+    Parameters
+    ----------
+    ship : Ship
+        The ship, with the windage of its data file.
+
+    Returns
+    -------
+    WindLoads
+        The coefficient curves and the dynamic-pressure factors of its areas.
+
+    Raises
+    ------
+    InputError
+        If the ship has no windage.
+    """
     windage = getattr(ship, "windage", None)
     if windage is None:
         raise validate.InputError(f"the ship {ship.name!r} has no windage: add a [windage] table to its "
