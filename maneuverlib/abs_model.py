@@ -7,6 +7,7 @@ rate (rad/s), north and east position (m), heading (rad, clockwise from north) a
 """
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -17,7 +18,7 @@ from .units import MAX_SPEED_KN, knots_to_m_s
 from .validate import InputError
 
 if TYPE_CHECKING:  # ship.py needs no import of the model at run time
-    from .ship import Ship
+    from .ship import Derivatives, Ship
 
 STATE_NAMES = ("u", "v", "r", "x0", "y0", "psi", "delta")
 
@@ -27,7 +28,7 @@ class ModelValidityError(InputError):
     (ship, speed, rudder) drove the ship out of it."""
 
 
-def coefficient_set(eta):
+def coefficient_set(eta: float) -> int:
     """Return the index 0-3 of the thrust-resistance set for eta = u_c/u (docs/model.md §5)."""
     if eta >= 2.0:
         return 0
@@ -38,7 +39,7 @@ def coefficient_set(eta):
     return 3
 
 
-def hull_forces_prime(d, vp, rp, delta, eta):
+def hull_forces_prime(d: "Derivatives", vp: float, rp: float, delta: float, eta: float) -> tuple[float, float, float]:
     """Return (X', Y', N'), the nondimensional hull forces of docs/model.md §5.
 
     ``d`` is a :class:`~maneuverlib.ship.Derivatives`; ``vp = v/u``, ``rp = r L/u``, ``delta`` in
@@ -48,7 +49,7 @@ def hull_forces_prime(d, vp, rp, delta, eta):
 
 
 @functools.lru_cache(maxsize=64)
-def prime_force_function(d):
+def prime_force_function(d: "Derivatives") -> Callable[[float, float, float, float], tuple[float, float, float]]:
     """Return f(vp, rp, delta, eta) -> (X', Y', N') for the derivatives d (the formula of §5).
 
     The derivatives are bound once as local constants of the returned function: the right-hand
@@ -80,7 +81,7 @@ def prime_force_function(d):
     return forces
 
 
-def force_scale(ship, u):
+def force_scale(ship: "Ship", u: float) -> float:
     """Return (rho/2) L^2 u^2 in N: a prime force times this is a force; a moment takes one more L."""
     return 0.5 * ship.rho_kg_m3 * ship.L_m * ship.L_m * u * u
 
@@ -121,7 +122,7 @@ def hull_forces(ship: "Ship", u: float, v: float, r: float, delta: float,
     return xp * q, yp * q, np_ * q * L
 
 
-def mass_matrix(ship):
+def mass_matrix(ship: "Ship") -> np.ndarray:
     """Return the 3x3 mass matrix (kg, kg m, kg m^2) multiplying [u_dot, v_dot, r_dot]."""
     d, k, L = ship.derivatives, 0.5 * ship.rho_kg_m3, ship.L_m
     m = ship.mass_kg
@@ -143,9 +144,9 @@ class Model:
     mass_kg: float
     scale_per_u2: float  # force_scale(ship, 1.0): times u^2, a prime force becomes a force in N
     L_m: float
-    forces_prime: object  # prime_force_function(ship.derivatives)
+    forces_prime: Callable[[float, float, float, float], tuple[float, float, float]]  # prime_force_function(...)
 
-    def rhs(self, t, state, u_c, delta_rate):
+    def rhs(self, t: float, state: np.ndarray, u_c: float, delta_rate: float) -> np.ndarray:
         """Return d(state)/dt for solve_ivp; delta_rate (rad/s) is the steering gear's current rate."""
         # Python floats: scalar arithmetic on them is several times faster than on numpy scalars.
         u, v, r, _, _, psi, delta = state.tolist()

@@ -5,11 +5,13 @@ The drag force is ``F_d = 1/2 rho A Cd |V| V`` against the velocity, with ``A = 
 ``[x, z, u, w]`` for the thrown ball. Everything is SI; names carry the unit at the boundary.
 """
 import math
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
@@ -51,12 +53,12 @@ class BallCase:
     elevation_deg: float = 0.0
 
     @property
-    def area_m2(self):
+    def area_m2(self) -> float:
         """Frontal area pi d^2 / 4 in m^2."""
         return math.pi * self.diameter_m**2 / 4
 
 
-def load_ball_cases(path=None):
+def load_ball_cases(path: str | os.PathLike[str] | None = None) -> tuple[Air, BallCase, BallCase]:
     """Return (air, drop_case, throw_case) read from data/balls.toml (or path)."""
     path = path or data_dir() / "balls.toml"
     doc = read_toml(path)
@@ -73,25 +75,25 @@ def load_ball_cases(path=None):
     return air, drop_case, throw_case
 
 
-def free_fall_rhs(t, state, m, rho, A, Cd, g):
+def free_fall_rhs(t: float, state: np.ndarray, m: float, rho: float, A: float, Cd: float, g: float) -> np.ndarray:
     """Return [dz/dt, dw/dt] for a ball falling vertically (z up) with quadratic drag."""
     w = state[1]
     return np.array([w, -g - rho * A * Cd * abs(w) * w / (2 * m)])
 
 
-def ball_path_rhs(t, state, m, rho, A, Cd, g):
+def ball_path_rhs(t: float, state: np.ndarray, m: float, rho: float, A: float, Cd: float, g: float) -> np.ndarray:
     """Return [dx/dt, dz/dt, du/dt, dw/dt] for a ball in the vertical x-z plane with quadratic drag."""
     u, w = state[2], state[3]
     drag_per_mass = rho * A * Cd * math.hypot(u, w) / (2 * m)
     return np.array([u, w, -drag_per_mass * u, -g - drag_per_mass * w])
 
 
-def terminal_speed(m, rho, A, Cd, g):
+def terminal_speed(m: float, rho: float, A: float, Cd: float, g: float) -> float:
     """Return the terminal speed sqrt(2 m g / (rho A Cd)) in m/s, where drag balances weight."""
     return math.sqrt(2 * m * g / (rho * A * Cd))
 
 
-def range_without_drag(speed_m_s, elevation_deg, height_m, g):
+def range_without_drag(speed_m_s: float, elevation_deg: float, height_m: float, g: float) -> float:
     """Return the closed-form range (m) of a drag-free throw from height_m back to z = 0."""
     theta = math.radians(elevation_deg)
     u, w = speed_m_s * math.cos(theta), speed_m_s * math.sin(theta)
@@ -99,7 +101,7 @@ def range_without_drag(speed_m_s, elevation_deg, height_m, g):
     return u * flight_time
 
 
-def sphere_drag_coefficient_morrison(reynolds):
+def sphere_drag_coefficient_morrison(reynolds: ArrayLike) -> float | np.ndarray:
     """Return Cd of a smooth sphere from Morrison's (2013) correlation, valid for Re up to 1e6."""
     re = np.asarray(reynolds, dtype=float)
     if np.any(re <= 0) or np.any(re > 1e6) or not np.all(np.isfinite(re)):

@@ -21,7 +21,7 @@ class Criterion:
     basis: str
 
     @property
-    def passed(self):
+    def passed(self) -> bool:
         """True when the value is within the limit."""
         return self.value <= self.limit
 
@@ -130,7 +130,7 @@ class IMOAssessment:
     trials: dict
 
     @property
-    def passed(self):
+    def passed(self) -> bool:
         """True when every criterion is met."""
         return all(c.passed for c in self.criteria)
 

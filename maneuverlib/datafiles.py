@@ -4,12 +4,16 @@ import math
 import os
 import stat
 import tomllib
+from collections.abc import Iterable
 from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
+from typing import Any
 
 from . import validate
 from .units import KNOT_M_S
+
+FilePath = str | os.PathLike[str] | Traversable  # a data file: a path, or a packaged resource
 
 # The units a data file may name: unit -> (quantity, factor to the SI unit of that quantity).
 UNITS = {
@@ -33,7 +37,7 @@ UNITS = {
 ENTRY_FIELDS = ("value", "unit", "source", "note")
 
 
-def data_dir():
+def data_dir() -> Path:
     """Return the folder of the course's data files: the checkout's data/ or the installed copy."""
     # pyproject maps the package maneuverlib.data onto the top-level data/: an editable install
     # reads the checkout's files, a wheel its own copy of them.
@@ -74,7 +78,7 @@ def _kind_of(mode):
     return "is not a regular file"
 
 
-def read_text(path, what, expected, max_bytes):
+def read_text(path: FilePath, what: str, expected: str, max_bytes: int) -> str:
     """Return the UTF-8 text of a regular file (a leading BOM dropped), or raise InputError in one
     line naming what and the path: missing, a folder, a FIFO or device (never opened, so never
     waited on), a symlink loop, larger than max_bytes, unreadable, or not UTF-8 (expected says what
@@ -114,7 +118,7 @@ def read_text(path, what, expected, max_bytes):
     raise validate.InputError(f"{what} {path}: {problem}")
 
 
-def read_toml(path, what="data file"):
+def read_toml(path: FilePath, what: str = "data file") -> dict[str, Any]:
     """Return the parsed TOML file at path, or raise InputError in one line naming the file."""
     text = read_text(path, what, "a TOML file", MAX_TOML_BYTES)
     try:
@@ -123,7 +127,7 @@ def read_toml(path, what="data file"):
         raise validate.InputError(f"{what} {path}: is not valid TOML ({str(error).splitlines()[0]})") from None
 
 
-def entry_value(table, key, path, unit=None):
+def entry_value(table: dict[str, Any], key: str, path: FilePath, unit: str | None = None) -> float:
     """Return the float `value` of an entry `{value, unit, source}`, or raise naming key and file.
 
     With ``unit`` (a key of UNITS) the entry's unit must measure the same quantity and the value is
@@ -139,7 +143,7 @@ def entry_value(table, key, path, unit=None):
     return convert(value, entry_unit(entry, key, path), unit, key, path)
 
 
-def check_fields(entry, key, path):
+def check_fields(entry: dict[str, Any], key: str, path: FilePath) -> None:
     """Raise InputError naming the file unless entry has unit and source strings and no unknown field."""
     unknown = sorted(set(entry) - set(ENTRY_FIELDS))
     if unknown:
@@ -152,7 +156,7 @@ def check_fields(entry, key, path):
         raise validate.InputError(f"{path}: '{key}' has a 'note' that is not a string")
 
 
-def entry_unit(entry, key, path):
+def entry_unit(entry: dict[str, Any], key: str, path: FilePath) -> str:
     """Return the entry's unit string, or raise InputError listing the known units."""
     unit = entry["unit"].strip()
     if unit not in UNITS:
@@ -161,7 +165,7 @@ def entry_unit(entry, key, path):
     return unit
 
 
-def convert(value, from_unit, to_unit, key, path):
+def convert(value: float, from_unit: str, to_unit: str | None, key: str, path: FilePath) -> float:
     """Return value (in from_unit) in to_unit (None: unchanged), or raise if the quantities differ."""
     if to_unit is None:
         return value
@@ -176,12 +180,12 @@ def convert(value, from_unit, to_unit, key, path):
     return value * factor / to_factor
 
 
-def number(value, key, path):
+def number(value: Any, key: str, path: FilePath) -> float:
     """Return value as a float, or raise InputError naming the key and file if it is not a finite number."""
     return validate.finite(f"{path}: '{key}'", value)
 
 
-def check_keys(table, expected, path, section, optional=()):
+def check_keys(table: Any, expected: Iterable[str], path: FilePath, section: str, optional: Iterable[str] = ()) -> None:
     """Raise InputError naming the file if table lacks an expected key or has an unknown one."""
     if not isinstance(table, dict):
         raise validate.InputError(f"{path}: [{section}] must be a table, got {table!r}")

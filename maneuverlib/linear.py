@@ -25,17 +25,17 @@ class LinearModel:
     L_m: float
 
     @property
-    def A(self):
+    def A(self) -> np.ndarray:
         """State matrix M^-1 D of [v', r'] in nondimensional time."""
         return np.linalg.solve(self.M, self.D)
 
     @property
-    def B(self):
+    def B(self) -> np.ndarray:
         """Input vector M^-1 b (per rad of rudder) in nondimensional time."""
         return np.linalg.solve(self.M, self.b)
 
 
-def linear_model(ship):
+def linear_model(ship: Ship | None) -> LinearModel:
     """Return the LinearModel of ship about its straight course (eta = 1)."""
     ship = ship_or_default(ship)
     d, m = ship.derivatives, ship.m_prime
@@ -44,7 +44,7 @@ def linear_model(ship):
     return LinearModel(M=M, D=D, b=np.array([d.Yd, d.Nd]), L_m=ship.L_m)
 
 
-def stability_index_prime(derivatives, m_prime):
+def stability_index_prime(derivatives: Derivatives, m_prime: float) -> float:
     """Return C = Yv Nr - Nv (Yr - m') from the derivatives and the prime mass."""
     if not isinstance(derivatives, Derivatives):
         raise validate.InputError(f"derivatives must be a Derivatives (ship.derivatives), got "
@@ -116,11 +116,11 @@ class Nomoto:
     T3_prime: float
 
     @property
-    def T_prime(self):
+    def T_prime(self) -> float:
         """First-order time constant T' = T1' + T2' - T3'."""
         return self.T1_prime + self.T2_prime - self.T3_prime
 
-    def in_seconds(self, speed_m_s, L_m):
+    def in_seconds(self, speed_m_s: float, L_m: float) -> "NomotoSeconds":
         """Return the NomotoSeconds at a speed (m/s) and ship length (m)."""
         # One ship length's travel time converts t' to seconds.
         time = validate.positive("L_m", L_m) / validate.positive("speed_m_s", speed_m_s)
@@ -168,7 +168,8 @@ def nomoto(ship: Ship | None) -> Nomoto:
     return Nomoto(K_prime=float(gain), T1_prime=float(t1), T2_prime=float(t2), T3_prime=float(t3))
 
 
-def linear_response(ship, rudder_deg, duration_s=1000.0, speed_kn=None, sample_s=1.0):
+def linear_response(ship: Ship | None, rudder_deg: float, duration_s: float = 1000.0, speed_kn: float | None = None,
+                    sample_s: float = 1.0) -> pd.DataFrame:
     """Return a DataFrame (index t_s) of v (m/s), r (deg/s) and heading (deg) of the linear model
     for a rudder step of rudder_deg at t = 0 (speed fixed at speed_kn)."""
     ship = ship_or_default(ship)

@@ -5,8 +5,10 @@ Every trial of the course - simulated (:mod:`maneuverlib.maneuvers`,
 read the same way: ``metrics`` holds named numbers, ``marks`` named instants for the plots.
 """
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+import numpy as np
 import pandas as pd
 
 
@@ -20,7 +22,7 @@ class Mark:
     heading_deg: float
 
 
-def mark_at(t, state):
+def mark_at(t: float, state: Sequence[float] | np.ndarray) -> Mark:
     """Return the Mark of a simulator state (u, v, r, x0, y0, psi, delta) at time t (s)."""
     return Mark(float(t), float(state[3]), float(state[4]), math.degrees(state[5]))
 

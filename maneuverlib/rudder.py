@@ -24,11 +24,11 @@ class SteeringGear:
         validate.in_range("max_rudder_deg", self.max_rudder_deg, 0.0, 90.0, "deg")
 
     @property
-    def rate_rad_s(self):
+    def rate_rad_s(self) -> float:
         """The rudder rate in rad/s, or math.inf for an instantaneous rudder."""
         return math.inf if self.rate_deg_s is None else math.radians(self.rate_deg_s)
 
-    def command_rad(self, rudder_deg, name="rudder_deg"):
+    def command_rad(self, rudder_deg: float, name: str = "rudder_deg") -> float:
         """Return a rudder command in rad, or raise InputError if |rudder_deg| exceeds the limit."""
         limit = self.max_rudder_deg
         return math.radians(validate.in_range(name, rudder_deg, -limit, limit, "deg"))

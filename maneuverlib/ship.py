@@ -7,6 +7,7 @@ import dataclasses
 import functools
 import os
 from dataclasses import dataclass
+from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
 
@@ -110,22 +111,22 @@ class Ship:
     windage: Windage | None = None  # the optional [windage] table: above-water areas for wind loads
 
     @property
-    def mass_kg(self):
+    def mass_kg(self) -> float:
         """Displacement mass m = (rho/2) L^3 m' in kg."""
         return 0.5 * self.rho_kg_m3 * self.L_m**3 * self.m_prime
 
     @property
-    def Iz_kg_m2(self):
+    def Iz_kg_m2(self) -> float:
         """Yaw moment of inertia I_z = (rho/2) L^5 Iz' in kg m^2."""
         return 0.5 * self.rho_kg_m3 * self.L_m**5 * self.Iz_prime
 
     @property
-    def approach_speed_m_s(self):
+    def approach_speed_m_s(self) -> float:
         """Approach speed in m/s."""
         return self.approach_speed_kn * KNOT_M_S
 
 
-def default_ship_path():
+def default_ship_path() -> Traversable:
     """Return the path of the course's default ship file, data/vlcc.toml."""
     return data_path("vlcc.toml")
 
@@ -142,7 +143,7 @@ def default_ship() -> Ship:
     return load_ship()
 
 
-def ship_or_default(ship, name="ship"):
+def ship_or_default(ship: "Ship | None", name: str = "ship") -> "Ship":
     """Return ship, or the course's default VLCC when ship is None; raise InputError for a non-Ship."""
     if ship is None:
         return default_ship()
@@ -174,7 +175,7 @@ def load_ship(path: str | os.PathLike[str] | None = None) -> Ship:
         message names the file, the key and the value).
     """
     if path is None:
-        path = default_ship_path()
+        path = Path(str(default_ship_path()))
     doc = read_toml(path, what="ship file")
     path = Path(path)
     check_keys(doc, ["ship", "sources", "particulars", "derivatives"], path, "top level", optional=("windage",))
@@ -240,7 +241,7 @@ def _derivative(label, value):
                       " of a nondimensional derivative (docs/model.md §7)")
 
 
-def check_physics(ship, where=""):
+def check_physics(ship: "Ship", where: str = "") -> "Ship":
     """Return ship, or raise InputError naming the derivative that makes its mass matrix non-physical.
 
     The effective masses m' - Xup, m' - Yvp, Iz' - Nrp must be positive and the sway-yaw block
@@ -303,7 +304,7 @@ def modified(ship: Ship | None, scale: dict[str, float] | None = None, values: d
     if name is not None:
         name = validate.text("name", name)
     derivative_changes: dict[str, Any] = {}  # a float, or a tuple for a, b, c
-    ship_changes: dict[str, float] = {}
+    ship_changes: dict[str, Any] = {}
 
     def expand(key):
         if key in DERIVATIVE_GROUPS:

@@ -8,6 +8,7 @@ R = -a_2 (rho/2) L^2 u^2 (docs/model.md §5):
 (b) the drag along the path, -(X_H u + Y_H v) / sqrt(u^2 + v^2): the hull force against the velocity.
 """
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import pandas as pd
@@ -15,11 +16,11 @@ from scipy.optimize import brentq
 
 from . import validate
 from .abs_model import force_scale, hull_forces
-from .ship import ship_or_default
+from .ship import Ship, ship_or_default
 from .units import knots_to_m_s
 
 
-def reference_resistance(ship, u):
+def reference_resistance(ship: Ship, u: float) -> float:
     """Return the resistance R = -a_2 (rho/2) L^2 u^2 in N (propeller at zero command)."""
     ship = ship_or_default(ship)
     u = validate.in_range("u", u, 1e-3, 100.0, "m/s")
@@ -37,17 +38,17 @@ class DriftPenalty:
     resistance_n: float
 
     @property
-    def delta_x_ratio(self):
+    def delta_x_ratio(self) -> float:
         """(a): change of X_H relative to R (positive: the hull pushes forward)."""
         return self.delta_x_n / self.resistance_n
 
     @property
-    def path_drag_ratio(self):
+    def path_drag_ratio(self) -> float:
         """(b): drag along the path relative to R."""
         return self.path_drag_n / self.resistance_n
 
 
-def path_drag(x_n, y_n, u, v):
+def path_drag(x_n: float, y_n: float, u: float, v: float) -> float:
     """Return the hull force against the velocity, -(X u + Y v) / sqrt(u^2 + v^2), in N."""
     x_n, y_n = (validate.in_range(name, value, -1e12, 1e12, "N") for name, value in (("x_n", x_n), ("y_n", y_n)))
     u, v = (validate.in_range(name, value, -100.0, 100.0, "m/s") for name, value in (("u", u), ("v", v)))
@@ -56,7 +57,7 @@ def path_drag(x_n, y_n, u, v):
     return -(x_n * u + y_n * v) / math.hypot(u, v)
 
 
-def drift_penalty(beta_deg, ship=None, speed_kn=15.0):
+def drift_penalty(beta_deg: float, ship: Ship | None = None, speed_kn: float = 15.0) -> DriftPenalty:
     """Return the DriftPenalty at drift angle beta_deg (positive: v < 0, drifting to port)."""
     ship = ship_or_default(ship)
     beta = math.radians(validate.in_range("beta_deg", beta_deg, -60.0, 60.0, "deg"))
@@ -69,7 +70,7 @@ def drift_penalty(beta_deg, ship=None, speed_kn=15.0):
                         resistance_n=reference_resistance(ship, u))
 
 
-def penalty_table(betas_deg, ship=None, speed_kn=15.0):
+def penalty_table(betas_deg: Iterable[float], ship: Ship | None = None, speed_kn: float = 15.0) -> pd.DataFrame:
     """Return a DataFrame over drift angles: (a) and (b) in percent of R and in kN, and Y_H in kN."""
     betas_deg = [validate.in_range(f"betas_deg[{i}]", beta, -60.0, 60.0, "deg")
                  for i, beta in enumerate(validate.vector("betas_deg", betas_deg, None))]
@@ -83,7 +84,7 @@ def penalty_table(betas_deg, ship=None, speed_kn=15.0):
     return pd.DataFrame(rows).set_index("beta_deg")
 
 
-def speed_at_drift(beta_deg, ship=None, speed_kn=15.0):
+def speed_at_drift(beta_deg: float, ship: Ship | None = None, speed_kn: float = 15.0) -> float:
     """Return the speed (m/s) along the path at which the hull's along-path force is zero.
 
     The propeller setting stays that of speed_kn; the drift is held by a force square to the path (not

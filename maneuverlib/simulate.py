@@ -6,14 +6,18 @@ smooth inside every call of the integrator. Crossings of interest (a heading cha
 rate) are found by event location, never by reading samples.
 """
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 from scipy.integrate import RK45, DenseOutput, OdeSolution, quad
 from scipy.optimize import brentq
 
-from .abs_model import STATE_NAMES, ModelValidityError
+from .abs_model import STATE_NAMES, Model, ModelValidityError
+from .environment import EnvironmentModel
+from .rudder import SteeringGear
 
 # RK45 (Dormand-Prince, as MATLAB's ode45). These tolerances make the trial metrics converge to
 # well under 0.1 % (tests/test_maneuvers.py tightens them tenfold and checks).
@@ -27,7 +31,7 @@ class Crossing:
     """An event to locate: fn(t, state) crosses zero in the given direction (0 = either)."""
 
     name: str
-    fn: object
+    fn: Callable[[float, np.ndarray], float]
     direction: int = 0
 
 
@@ -39,23 +43,23 @@ class Trajectory:
     crossings: dict = field(default_factory=dict)  # name -> list of (t, state)
 
     @property
-    def t_end(self):
+    def t_end(self) -> float:
         """Return the last time covered (s)."""
         return self.pieces[-1][1]
 
-    def state_at(self, t):
+    def state_at(self, t: float) -> np.ndarray:
         """Return the state vector at time t (s) from the dense output."""
         for start, end, sol in self.pieces:
             if t <= end:
                 return sol(max(t, start))
         return self.pieces[-1][2](self.t_end)
 
-    def first(self, name):
+    def first(self, name: str) -> tuple[float, np.ndarray] | None:
         """Return (t, state) of the first crossing called name, or None."""
         hits = self.crossings.get(name, [])
         return hits[0] if hits else None
 
-    def track_length_m(self):
+    def track_length_m(self) -> float:
         """Return the distance sailed along the track (m): the integral of the speed over time."""
         total = 0.0
         for start, end, sol in self.pieces:
@@ -63,7 +67,7 @@ class Trajectory:
             total += quad(lambda s, f=speed: math.hypot(*f(s)[:2]), start, end, epsabs=1e-6, epsrel=1e-10)[0]
         return total
 
-    def states_at(self, t):
+    def states_at(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Return (times, states): the states (rows) at the increasing times t (s) inside the run,
         each piece of dense output evaluated once for all its times."""
         t = np.asarray(t, dtype=float)
@@ -78,13 +82,13 @@ class Trajectory:
                 k += n
         return t[:k], states[:k]
 
-    def frame(self, sample_s=1.0):
+    def frame(self, sample_s: float = 1.0) -> pd.DataFrame:
         """Return the trajectory sampled every sample_s seconds (and at the end) as a DataFrame."""
         t = np.append(np.arange(self.pieces[0][0], self.t_end, sample_s), self.t_end)
         return to_frame(*self.states_at(t))
 
 
-def to_frame(t, states):
+def to_frame(t: np.ndarray, states: np.ndarray) -> pd.DataFrame:
     """Return states (rows of [u, v, r, x0, y0, psi, delta]) as a DataFrame in SI and degrees."""
     u, v, r, x0, y0, psi, delta = states.T
     return pd.DataFrame({
@@ -112,7 +116,7 @@ class Phase:
     t_end: float
     u_c: float
     command_rad: float
-    gear: object
+    gear: SteeringGear
     watch: tuple = ()
     stop: Crossing | None = None
     end_at_rest: bool = False
@@ -216,7 +220,8 @@ def _integrate(model, t0, state0, t_end, args, watch, terminal, rtol, atol, max_
             return OdeSolution(ts, interpolants), float(t), np.array(state, dtype=float), hits, ended
 
 
-def run_phase(model, trajectory, t0, state0, phase, rtol=RTOL, atol=ATOL):
+def run_phase(model: "Model | EnvironmentModel", trajectory: Trajectory, t0: float, state0: np.ndarray, phase: Phase,
+              rtol: float = RTOL, atol: float = ATOL) -> tuple[float, np.ndarray, bool]:
     """Integrate a Phase from (t0, state0); return ``(t, state, stopped)`` at its end.
 
     Appends the dense output to ``trajectory`` and records every ``watch`` crossing; ``stopped``

@@ -11,6 +11,7 @@ Sign convention as everywhere in the course: positive rudder turns to port, so `
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -52,18 +53,18 @@ class SteadyTurnCurve:
     folds: tuple
     zero_rudder_deg_s: tuple
     speed_kn: float
-    ship: object = field(default=None, repr=False)
+    ship: Any = field(default=None, repr=False)  # the Ship the curve belongs to
     # ((r in rad/s, [u/u_c, v/u_c, delta]), ...): the dense continuation in ascending r
     walk: tuple = field(default=(), repr=False)
 
-    def yaw_rates_at(self, rudder_deg):
+    def yaw_rates_at(self, rudder_deg: float) -> list[float]:
         """Return the yaw rates (deg/s, ascending) of every steady turn at rudder_deg on the curve."""
         target = math.radians(validate.finite("rudder_deg", rudder_deg))
         model, u_c = prepare(self.ship), knots_to_m_s(self.speed_kn)
         return _rudder_crossings(model, u_c, self.walk, target)
 
     @property
-    def loop_width_deg(self):
+    def loop_width_deg(self) -> float:
         """Return the rudder range (deg) between the two folds, 0 when the curve has none."""
         if len(self.folds) < 2:
             return 0.0

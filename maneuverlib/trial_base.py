@@ -6,6 +6,8 @@ Shared by :mod:`maneuverlib.maneuvers`, :mod:`maneuverlib.crash_stop`,
 """
 import functools
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -14,6 +16,7 @@ from .abs_model import Model, prepare
 from .environment import Environment, EnvironmentModel, environment_or_none, prepare_in
 from .rudder import SteeringGear
 from .ship import Ship, ship_or_default
+from .simulate import Trajectory
 from .steady_turn import neutral_rudder
 from .units import knots_to_m_s, rudder_range_text
 
@@ -35,17 +38,18 @@ def trial_setup(ship: Ship | None, speed_kn: float, rate_deg_s: float | None,
     return ship, model, knots_to_m_s(speed), gear
 
 
-def environment_setting(environment):
+def environment_setting(environment: Environment | None) -> dict[str, Any]:
     """Return {"environment": environment} for a trial's settings, or {} in calm conditions."""
     return {} if environment is None else {"environment": environment}
 
 
-def l_over_v_s(ship, u_c):
+def l_over_v_s(ship: Ship, u_c: float) -> float:
     """Return L/V in s: the time to sail one ship length at u_c (m/s)."""
     return ship.L_m / u_c
 
 
-def turn_failure(ship, speed_kn, rudder_deg, wanted, turned_deg, target_deg, elapsed_s, l_over_v, what):
+def turn_failure(ship: Ship, speed_kn: float, rudder_deg: float, wanted: float, turned_deg: float, target_deg: float,
+                 elapsed_s: float, l_over_v: float, what: str) -> str:
     """Return the message of a turn that did not reach target_deg: the wrong side (with the neutral
     rudder) or too slow. ``wanted`` is -1 for port, +1 starboard; turned_deg is signed to that side."""
     side = side_name(wanted)
@@ -72,7 +76,7 @@ def turn_failure(ship, speed_kn, rudder_deg, wanted, turned_deg, target_deg, ela
             f"a larger |rudder_deg| turns faster")
 
 
-def steadiness(trajectory, t_end, window_s):
+def steadiness(trajectory: Trajectory, t_end: float, window_s: float) -> tuple[float, float]:
     """Return (yaw-rate change, speed change) over [t_end - window_s, t_end], each as a fraction of
     its value at t_end: (max - min) / |final| of r and of U = sqrt(u^2 + v^2)."""
     _, states = trajectory.states_at(np.linspace(max(t_end - window_s, trajectory.pieces[0][0]), t_end, 201))
@@ -81,7 +85,7 @@ def steadiness(trajectory, t_end, window_s):
     return float(r_change), float(np.ptp(speed) / speed[-1])
 
 
-def turning_command(gear, rudder_deg, trial):
+def turning_command(gear: SteeringGear, rudder_deg: float, trial: str) -> tuple[float, float]:
     """Return (command in rad, turn): turn = -1 for a port turn (heading decreasing), +1 starboard."""
     command = gear.command_rad(rudder_deg)
     if command == 0:
@@ -90,7 +94,7 @@ def turning_command(gear, rudder_deg, trial):
     return command, (-1.0 if command > 0 else 1.0)  # positive rudder turns to port
 
 
-def side_name(turn):
+def side_name(turn: float) -> str:
     """Return "port" for turn = -1 (heading decreasing) and "starboard" for +1."""
     return "port" if turn < 0 else "starboard"
 
@@ -100,7 +104,7 @@ def initial_state(u_c: float) -> np.ndarray:
     return np.array([u_c, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
 
 
-def heading_change(psi_ref, turn, angle_deg):
+def heading_change(psi_ref: float, turn: float, angle_deg: float) -> Callable[[float, np.ndarray], float]:
     """Return fn(t, state) that crosses zero when the heading has turned angle_deg to the turn side."""
     target = psi_ref + turn * math.radians(angle_deg)
     return lambda t, y: y[5] - target

@@ -45,7 +45,7 @@ def m_s_to_knots(speed_m_s: float) -> float:
     return speed_m_s / KNOT_M_S
 
 
-def rudder_range_text(limit_deg=MAX_RUDDER_DEG):
+def rudder_range_text(limit_deg: float = MAX_RUDDER_DEG) -> str:
     """Return the allowed rudder range as text, e.g. '-35 to 35 deg'."""
     return f"-{limit_deg:g} to {limit_deg:g} deg"
 

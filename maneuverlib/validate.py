@@ -5,7 +5,8 @@ the trial options live here, once, and the library and the command line both use
 """
 import math
 import numbers
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import Any, cast
 
 from .units import MAX_SPEED_KN, MIN_SPEED_KN
 
@@ -25,14 +26,14 @@ class InputError(ValueError):
     """Bad input: the message names the parameter (or file), the value and the allowed range."""
 
 
-def shown(value):
+def shown(value: Any) -> str:
     """Return value as shown in a message: repr, cut to one short line."""
     text = repr(value)
     text = text.replace("\n", " ")
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def finite(name, value):
+def finite(name: str, value: Any) -> float:
     """Return value as a float, or raise InputError if it is not a finite number."""
     # A string such as "15" is refused, not converted: a number typed as text is a caller's mistake.
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
@@ -40,7 +41,7 @@ def finite(name, value):
     return float(value)
 
 
-def positive(name, value):
+def positive(name: str, value: Any) -> float:
     """Return value as a float, or raise InputError unless it is finite and > 0."""
     number = finite(name, value)
     if number <= 0:
@@ -48,7 +49,7 @@ def positive(name, value):
     return number
 
 
-def in_range(name, value, low, high, unit=""):
+def in_range(name: str, value: Any, low: float, high: float, unit: str = "") -> float:
     """Return value as a float, or raise InputError unless low <= value <= high."""
     suffix = f" {unit}" if unit else ""
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
@@ -60,26 +61,27 @@ def in_range(name, value, low, high, unit=""):
     return number
 
 
-def integer(name, value, low, high):
+def integer(name: str, value: Any, low: int, high: int) -> int:
     """Return value as an int, or raise InputError unless it is a whole number in [low, high]."""
     # 2.7 is refused rather than truncated; 3.0 (a float with a whole value) is accepted.
-    if isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value) \
-            and float(value) == int(value) and low <= value <= high:
-        return int(value)
+    real = cast(float, value)  # used only once value is known to be a numbers.Real
+    if isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(real) \
+            and float(real) == int(real) and low <= real <= high:
+        return int(real)
     raise InputError(f"{name} must be a whole number from {low} to {high}, got {shown(value)}")
 
 
-def speed_kn(name, value):
+def speed_kn(name: str, value: Any) -> float:
     """Return a command speed in knots as a float, or raise InputError outside the course's range."""
     return in_range(name, value, MIN_SPEED_KN, MAX_SPEED_KN, "kn")
 
 
-def optional(check, name, value, *args):
+def optional(check: Callable[..., Any], name: str, value: Any, *args: Any) -> Any:
     """Return None when value is None, else check(name, value, *args)."""
     return None if value is None else check(name, value, *args)
 
 
-def sample_s(name, value, span_s):
+def sample_s(name: str, value: Any, span_s: float) -> float:
     """Return a sampling interval in s, or raise InputError outside SAMPLE_RANGE_S or when the
     series over span_s seconds would exceed MAX_ROWS rows."""
     low, high = SAMPLE_RANGE_S
@@ -88,12 +90,13 @@ def sample_s(name, value, span_s):
     return in_range(name, value, low, high, unit)
 
 
-def tolerances(rtol, atol):
+def tolerances(rtol: Any, atol: Any) -> tuple[float, float]:
     """Return (rtol, atol) of the integrator as floats, each checked against its range."""
     return (in_range("rtol", rtol, *RTOL_RANGE), in_range("atol", atol, *ATOL_RANGE))
 
 
-def vector(name, value, length, names=None, max_length=10_000):
+def vector(name: str, value: Any, length: int | None, names: Sequence[str] | None = None,
+           max_length: int = 10_000) -> tuple[float, ...]:
     """Return value as a tuple of finite floats, or raise InputError naming the shape.
 
     ``length`` is the number of items required, or None for any number from 1 to max_length.
@@ -114,14 +117,14 @@ def vector(name, value, length, names=None, max_length=10_000):
     return tuple(finite(f"{name} {label[i]}" if names else f"{name}{label[i]}", x) for i, x in enumerate(items))
 
 
-def boolean(name, value):
+def boolean(name: str, value: Any) -> bool:
     """Return value if it is True or False, else raise InputError."""
     if isinstance(value, bool):
         return value
     raise InputError(f"{name} must be True or False, got {shown(value)}")
 
 
-def text(name, value):
+def text(name: str, value: Any) -> str:
     """Return value if it is a non-empty string, else raise InputError."""
     if isinstance(value, str) and value.strip():
         return value

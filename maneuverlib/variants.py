@@ -3,17 +3,21 @@
 A variant is a name and the arguments of :func:`maneuverlib.ship.modified` (``scale`` and/or
 ``values``). Every variant runs the 35 deg port turning circle and the 10/10 zig-zag.
 """
+from collections.abc import Callable, Sequence
+from typing import Any
+
 import pandas as pd
 
 from .maneuvers import circle_test, zigzag_test
-from .ship import DERIVATIVE_NAMES, modified, ship_or_default
+from .results import TrialResult
+from .ship import DERIVATIVE_NAMES, Ship, modified, ship_or_default
 
 # The key numbers of each trial that a comparison table shows.
 TRIAL_METRICS = ("advance_L", "tactical_diameter_L", "steady_speed_ratio", "overshoot_1_deg",
                  "overshoot_2_deg")
 
 
-def default_variants(ship):
+def default_variants(ship: Ship) -> list[tuple[str, dict[str, Any], str]]:
     """Return the course's list of (name, modified() kwargs, what it shows) for the comparison."""
     d = ship.derivatives
     return [
@@ -35,20 +39,22 @@ def default_variants(ship):
     ]
 
 
-def trial_metrics(ship, circle=None, zigzag=None):
+def trial_metrics(ship: Ship, circle: TrialResult | None = None, zigzag: TrialResult | None = None) -> dict[str, float]:
     """Return the comparison metrics of a ship: 35 deg port circle and 10/10 zig-zag (2 reversals).
 
     ``circle`` and ``zigzag`` are those trials' results for the ship, if they have been run already.
     """
-    circle = (circle if circle is not None else circle_test(ship)).metrics
-    zigzag = (zigzag if zigzag is not None else zigzag_test(ship, reversals=2)).metrics
+    turn = (circle if circle is not None else circle_test(ship)).metrics
+    zz = (zigzag if zigzag is not None else zigzag_test(ship, reversals=2)).metrics
     L = ship.L_m
-    return {"advance_L": circle["advance_m"] / L, "tactical_diameter_L": circle["tactical_diameter_m"] / L,
-            "steady_speed_ratio": circle["steady_speed_ratio"],
-            "overshoot_1_deg": zigzag["overshoots_deg"][0], "overshoot_2_deg": zigzag["overshoots_deg"][1]}
+    return {"advance_L": turn["advance_m"] / L, "tactical_diameter_L": turn["tactical_diameter_m"] / L,
+            "steady_speed_ratio": turn["steady_speed_ratio"],
+            "overshoot_1_deg": zz["overshoots_deg"][0], "overshoot_2_deg": zz["overshoots_deg"][1]}
 
 
-def compare_variants(variants, ship=None, progress=None, trials=None):
+def compare_variants(variants: Sequence[tuple[str, dict[str, Any], str]], ship: Ship | None = None,
+                     progress: Callable[[int, int], object] | None = None,
+                     trials: dict[str, tuple[TrialResult, TrialResult]] | None = None) -> pd.DataFrame:
     """Return a DataFrame: one row per variant with its metrics and percent change from the first.
 
     A variant whose trial leaves the model's validity gets NaN metrics and the reason in ``note``.
@@ -58,7 +64,7 @@ def compare_variants(variants, ship=None, progress=None, trials=None):
     ship = ship_or_default(ship)
     rows = []
     for k, (name, changes, meaning) in enumerate(variants):
-        row = {"variant": name, "what it shows": meaning, "note": ""}
+        row: dict[str, Any] = {"variant": name, "what it shows": meaning, "note": ""}
         try:
             variant = modified(ship, **changes)
             circle, zigzag = circle_test(variant), zigzag_test(variant, reversals=2)
@@ -78,7 +84,8 @@ def compare_variants(variants, ship=None, progress=None, trials=None):
     return table
 
 
-def sensitivity(ship=None, names=DERIVATIVE_NAMES, step=0.1, progress=None):
+def sensitivity(ship: Ship | None = None, names: Sequence[str] = DERIVATIVE_NAMES, step: float = 0.1,
+                progress: Callable[[int, int], object] | None = None) -> pd.DataFrame:
     """Return a DataFrame of percent changes of tactical diameter and first 10/10 overshoot when
     each named derivative is scaled by (1 + step) and (1 - step). Zero-valued derivatives are skipped.
     """
@@ -87,7 +94,7 @@ def sensitivity(ship=None, names=DERIVATIVE_NAMES, step=0.1, progress=None):
     active = [n for n in names if getattr(ship.derivatives, n) != 0.0]
     rows, total = [], 2 * len(active)
     for k, name in enumerate(active):
-        row = {"derivative": name}
+        row: dict[str, Any] = {"derivative": name}
         for sign, label in ((1, "+"), (-1, "-")):
             try:
                 m = trial_metrics(modified(ship, scale={name: 1 + sign * step}))

@@ -4,7 +4,7 @@ import argparse
 import json
 import math
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NoReturn
 
 from .. import validate
 from ..environment import DIRECTION_RANGE_DEG, MAX_CURRENT_KN, MAX_WIND_KN, Environment
@@ -15,7 +15,7 @@ from ..units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, MAX_SPEED_KN, MIN
 class Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are a single line and exit code 2."""
 
-    def error(self, message: str):  # argparse's NoReturn: exit() never returns
+    def error(self, message: str) -> NoReturn:
         """Exit with code 2 and the one-line message."""
         self.exit(2, f"{self.prog}: error: {message}\n")
 

@@ -8,6 +8,7 @@ from importlib.resources.abc import Traversable
 from pathlib import Path
 
 from .. import validate
+from ..records import RecordEvaluation
 from ..units import MAX_RUDDER_DEG
 from .options import number, print_values, size
 from .trials import Add
@@ -70,7 +71,7 @@ def plot_path(text: str) -> Path:
     return path
 
 
-def save_record_plot(evaluation, text: str) -> None:
+def save_record_plot(evaluation: RecordEvaluation, text: str) -> None:
     """Write the diagnostic figure of a record evaluation to the file text, or raise InputError."""
     from .. import plots, records
     path = plot_path(text)

@@ -12,16 +12,16 @@ first fix (:mod:`maneuverlib.records.geodesy`).
 """
 import io
 import math
-import os
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 from scipy.ndimage import median_filter
 from scipy.signal import savgol_filter
 
 from .. import validate
-from ..datafiles import MAX_RECORD_BYTES, read_text
+from ..datafiles import MAX_RECORD_BYTES, FilePath, read_text
 from ..units import knots_to_m_s
 from ..validate import InputError
 from .geodesy import to_local_metres
@@ -51,7 +51,7 @@ class Record:
     smooth_s: float = float("nan")
 
 
-def read_record(path: str | os.PathLike[str], max_gap_s: float = 5.0, smooth_s: float | None = None) -> Record:
+def read_record(path: FilePath, max_gap_s: float = 5.0, smooth_s: float | None = None) -> Record:
     """Return a Record read from a CSV trial file (see clean_record).
 
     Raises RecordError with a one-line message for a missing, empty or malformed file, and for a
@@ -142,7 +142,7 @@ def _smooth(values, window, polyorder=3):
     return np.interp(np.arange(n), tc, coarse)
 
 
-def smoothing_window_s(t_s, heading_deg):
+def smoothing_window_s(t_s: ArrayLike, heading_deg: ArrayLike) -> float:
     """Return the smoothing window (s) of a record: the time the ship needs to turn
     TURN_FOR_WINDOW_DEG at its top yaw rate, at least MIN_WINDOW_SAMPLES samples.
 
@@ -163,14 +163,15 @@ def smoothing_window_s(t_s, heading_deg):
     return float(min(max(TURN_FOR_WINDOW_DEG / top, floor), (t[-1] - t[0]) / 6))
 
 
-def rudder_median_samples(window):
+def rudder_median_samples(window: int) -> int:
     """Return the (odd) length of the rudder's running median for a smoothing window of window
     samples: a third of it, at least 3 - in the record's own time scale (a Froude-scaled copy gets
     the same samples), and far shorter than any held rudder level of a trial."""
     return max(3, _odd(window / 3))
 
 
-def clean_record(raw, source="record", max_gap_s=5.0, smooth_s=None):
+def clean_record(raw: pd.DataFrame, source: str = "record", max_gap_s: float = 5.0,
+                 smooth_s: float | None = None) -> Record:
     """Return a Record from a raw DataFrame of a trial: validated, in local metres, resampled at the
     median sample interval (across short dropouts) and smoothed with a Savitzky-Golay filter over
     smooth_s seconds (default: smoothing_window_s of the record).

@@ -5,7 +5,10 @@ the execute as the start of the rudder movement to the maneuver's commanded angl
 crossing after the execute only, and checks the numbers before returning them.
 """
 import math
+import os
 from dataclasses import dataclass, field
+from importlib.resources.abc import Traversable
+from typing import Any
 
 import numpy as np
 
@@ -52,7 +55,7 @@ def _mark(record, t):
                 value_at(record, t, "heading_deg"))
 
 
-def approach_heading_deg(record, t_exec):
+def approach_heading_deg(record: Record, t_exec: float) -> float:
     """Return the heading (deg) at the execute: a quadratic through the raw heading from two
     smoothing windows before the execute to a quarter window after it, read at the execute (more
     samples than the smoother uses, and the ship has hardly begun to turn by then)."""
@@ -66,7 +69,7 @@ def approach_heading_deg(record, t_exec):
     return float(c[-1])
 
 
-def approach_speed_m_s(record, t_exec):
+def approach_speed_m_s(record: Record, t_exec: float) -> float:
     """Return the speed (m/s) at the execute: speed_kn where recorded, otherwise from the track."""
     d = record.data
     if "speed_kn" in d:
@@ -77,7 +80,7 @@ def approach_speed_m_s(record, t_exec):
     return float(np.interp(t_exec, t, v))
 
 
-def given_execute_tolerance_s(detected):
+def given_execute_tolerance_s(detected: Execute) -> float:
     """Return how far (s) a given execute may lie from the detected one: the placement's own
     uncertainty, at least a quarter of the rudder's ramp (the record cannot tell closer)."""
     ramp = detected.ramp_s if math.isfinite(detected.ramp_s) else 0.0
@@ -143,7 +146,8 @@ def _check_time(record, name, value, execute):
         raise RecordError(f"{record.source}: {name} = {value:.4g} s is not positive and inside the record")
 
 
-def evaluate_circle(record, angle_deg=None, execute_s=None, length_m=None):
+def evaluate_circle(record: Record, angle_deg: float | None = None, execute_s: float | None = None,
+                    length_m: float | None = None) -> RecordEvaluation:
     """Return the RecordEvaluation of a turning-circle record (metrics as maneuverlib.circle_test).
 
     angle_deg: the commanded rudder angle (checked against the record); execute_s: the execute
@@ -214,7 +218,8 @@ def _extreme(t, raw, smooth, a, b, fit_samples):
     return float(t[j] + shift), float(c0 - c1 * c1 / (4 * c2))
 
 
-def evaluate_zigzag(record, heading_deg=None, rudder_deg=None, execute_s=None, length_m=None):
+def evaluate_zigzag(record: Record, heading_deg: float | None = None, rudder_deg: float | None = None,
+                    execute_s: float | None = None, length_m: float | None = None) -> RecordEvaluation:
     """Return the RecordEvaluation of a zig-zag record (metrics as maneuverlib.zigzag_test).
 
     heading_deg: the check heading change (default: rudder_deg, else the rudder amplitude of the
@@ -296,7 +301,9 @@ def evaluate_zigzag(record, heading_deg=None, rudder_deg=None, execute_s=None, l
                             speed_m_s=approach_speed_m_s(record, t_e), notes=notes)
 
 
-def evaluate(path_or_record, trial, angle_deg=None, execute_s=None, length_m=None):
+def evaluate(path_or_record: str | os.PathLike[str] | Traversable | Record, trial: str,
+             angle_deg: float | None = None, execute_s: float | None = None,
+             length_m: float | None = None) -> RecordEvaluation:
     """Return the RecordEvaluation of a record (a path or a Record) for trial "circle" or "zigzag";
     angle_deg is the circle's rudder angle or the zig-zag's angle (rudder = check heading).
 
@@ -346,11 +353,11 @@ def evaluate(path_or_record, trial, angle_deg=None, execute_s=None, length_m=Non
     raise InputError(f"trial must be 'circle' or 'zigzag', got {trial!r}")
 
 
-def circle_metrics(record, execute_s=None):
+def circle_metrics(record: Record, execute_s: float | None = None) -> dict[str, Any]:
     """Return the turning-circle metrics dict of a record (see evaluate_circle)."""
     return evaluate_circle(record, execute_s=execute_s).metrics
 
 
-def zigzag_metrics(record, heading_deg=10.0, execute_s=None):
+def zigzag_metrics(record: Record, heading_deg: float = 10.0, execute_s: float | None = None) -> dict[str, Any]:
     """Return the zig-zag metrics dict of a record (see evaluate_zigzag)."""
     return evaluate_zigzag(record, heading_deg=heading_deg, execute_s=execute_s).metrics

@@ -3,7 +3,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .cleaning import RecordError
+from .cleaning import Record, RecordError
 
 
 @dataclass(frozen=True)
@@ -20,7 +20,7 @@ class Execute:
     ramp_s: float = float("nan")  # how long the rudder took to reach its angle (s); 0 for a step
 
 
-def crossing_time(t, values, level, start=0):
+def crossing_time(t: np.ndarray, values: np.ndarray, level: float, start: int = 0) -> float | None:
     """Return the first time at or after index start at which values crosses level (linear
     interpolation), or None."""
     v = values[start:] - level
@@ -28,12 +28,12 @@ def crossing_time(t, values, level, start=0):
     k = np.flatnonzero(sign[1:] != sign[:-1])
     if len(k) == 0:
         return None
-    k = int(k[0]) + start
-    a, b = values[k] - level, values[k + 1] - level
-    return float(t[k] + (t[k + 1] - t[k]) * a / (a - b))
+    j = int(k[0]) + start
+    a, b = values[j] - level, values[j + 1] - level
+    return float(t[j] + (t[j + 1] - t[j]) * a / (a - b))
 
 
-def value_at(record, t, column):
+def value_at(record: "Record", t: float, column: str) -> float:
     """Return a record column at time t by linear interpolation."""
     return float(np.interp(t, record.data.index, record.data[column]))
 
@@ -45,7 +45,7 @@ def _held_segments(rudder, level, tol):
     return list(zip(edges[::2], edges[1::2]))
 
 
-def rudder_levels(record, trial, angle_deg):
+def rudder_levels(record: "Record", trial: str, angle_deg: float | None) -> tuple[float, float]:
     """Return (held level in deg as recorded, centre in deg) of the maneuver's rudder."""
     d = record.data
     rudder = d["rudder_deg"].to_numpy()
@@ -72,7 +72,7 @@ def rudder_levels(record, trial, angle_deg):
     return amplitude, centre
 
 
-def detect_execute(record, trial="circle", angle_deg=None):
+def detect_execute(record: "Record", trial: str = "circle", angle_deg: float | None = None) -> Execute:
     """Return the Execute of a record: the start of the rudder movement to the maneuver's
     commanded angle (the angle then held for a circle, the first zig-zag angle either side).
 
@@ -122,7 +122,7 @@ def detect_execute(record, trial="circle", angle_deg=None):
     hi_i = min(len(t) - 1, reach + pre)
     seg_t, seg = t[lo_i: hi_i + 1], direction * (raw[lo_i: hi_i + 1] - before) / abs(span)
     t20, t50, t80 = (crossing_time(seg_t, seg, f) for f in (0.2, 0.5, 0.8))
-    if None in (t20, t50, t80):
+    if t20 is None or t50 is None or t80 is None:
         t_exec, how, ramp, unsure = float(t[k]), "start of the smoothed rudder movement", float("nan"), dt
     elif t80 - t20 <= 0.6 * dt * 1.01:
         t_exec, how, ramp, unsure = t50, "mid-level of a rudder step", 0.0, dt / 2

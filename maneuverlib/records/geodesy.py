@@ -6,6 +6,7 @@ of the first fix, far below GNSS noise.
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import validate
 from ..validate import InputError
@@ -38,15 +39,16 @@ def _degrees(name, values, limit):
     return array
 
 
-def to_local_metres(lat_deg, lon_deg, lat0_deg=None, lon0_deg=None):
+def to_local_metres(lat_deg: ArrayLike, lon_deg: ArrayLike, lat0_deg: float | None = None,
+                    lon0_deg: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Return (north_m, east_m) of GNSS fixes in the plane tangent to WGS-84 at (lat0, lon0)
     (default: the first fix)."""
-    lat_deg, lon_deg = _degrees("lat_deg", lat_deg, 90.0), _degrees("lon_deg", lon_deg, 180.0)
-    if lat_deg.shape != lon_deg.shape:
-        raise InputError(f"lat_deg and lon_deg must hold as many fixes, got {lat_deg.size} and {lon_deg.size}")
-    lat0 = lat_deg[0] if lat0_deg is None else validate.in_range("lat0_deg", lat0_deg, -90.0, 90.0, "deg")
-    lon0 = lon_deg[0] if lon0_deg is None else validate.in_range("lon0_deg", lon0_deg, -180.0, 180.0, "deg")
-    d = _ecef(lat_deg, lon_deg) - _ecef(np.array([lat0]), np.array([lon0]))
+    lat, lon = _degrees("lat_deg", lat_deg, 90.0), _degrees("lon_deg", lon_deg, 180.0)
+    if lat.shape != lon.shape:
+        raise InputError(f"lat_deg and lon_deg must hold as many fixes, got {lat.size} and {lon.size}")
+    lat0 = lat[0] if lat0_deg is None else validate.in_range("lat0_deg", lat0_deg, -90.0, 90.0, "deg")
+    lon0 = lon[0] if lon0_deg is None else validate.in_range("lon0_deg", lon0_deg, -180.0, 180.0, "deg")
+    d = _ecef(lat, lon) - _ecef(np.array([lat0]), np.array([lon0]))
     phi, lam = math.radians(lat0), math.radians(lon0)
     east = -math.sin(lam) * d[0] + math.cos(lam) * d[1]
     north = (-math.sin(phi) * math.cos(lam) * d[0] - math.sin(phi) * math.sin(lam) * d[1]
@@ -54,7 +56,8 @@ def to_local_metres(lat_deg, lon_deg, lat0_deg=None, lon0_deg=None):
     return north, east
 
 
-def to_lat_lon(north_m, east_m, lat0_deg, lon0_deg):
+def to_lat_lon(north_m: ArrayLike, east_m: ArrayLike, lat0_deg: float, lon0_deg: float) -> tuple[np.ndarray,
+               np.ndarray]:
     """Return (lat_deg, lon_deg) of local tangent-plane points (the inverse of to_local_metres)."""
     north, east = np.asarray(north_m, float), np.asarray(east_m, float)
     phi, lam = math.radians(lat0_deg), math.radians(lon0_deg)

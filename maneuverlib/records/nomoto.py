@@ -4,11 +4,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 from scipy.optimize import least_squares
 from scipy.signal import lfilter
 
 from .. import validate
-from .cleaning import RecordError
+from .cleaning import Record, RecordError
 from .evaluation import approach_speed_m_s, evaluate_zigzag
 from .execute import detect_execute
 
@@ -28,7 +29,8 @@ class NomotoFit:
     heading_fit: pd.Series = field(repr=False)
 
 
-def nomoto_heading(t_s, rudder_deg, K_per_s, T_s, offset_deg=0.0, heading0_deg=0.0, r0_deg_s=0.0):
+def nomoto_heading(t_s: ArrayLike, rudder_deg: ArrayLike, K_per_s: float, T_s: float, offset_deg: float = 0.0,
+                   heading0_deg: float = 0.0, r0_deg_s: float = 0.0) -> np.ndarray:
     """Return the heading (deg) of the first-order Nomoto model driven by a sampled rudder (deg),
     integrated exactly for a rudder held between samples (uniform t_s)."""
     inv_t = 1.0 / T_s
@@ -65,7 +67,8 @@ def _check_reversing(record, before, after):
                           "rudder cannot tell K from T")
 
 
-def fit_nomoto(record, execute_s=None, until_s=None, L_m=None, speed_m_s=None):
+def fit_nomoto(record: Record, execute_s: float | None = None, until_s: float | None = None, L_m: float | None = None,
+               speed_m_s: float | None = None) -> NomotoFit:
     """Return the NomotoFit of a zig-zag record from the execute to until_s (default: the third
     reversal, one period, or the record's end): K, T and the rudder offset by least squares on the
     heading of the simulated response (scipy.optimize.least_squares), started from the best of a

@@ -6,6 +6,8 @@ wraps through 360 deg, a short dropout, and a constant rudder-sensor offset. The
 SYNTHETIC in the files. ``scripts/make_synthetic_trials.py`` writes them.
 """
 import math
+import os
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -32,8 +34,10 @@ def _with_approach(series, approach_s):
     return both
 
 
-def make_record(series, heading0_deg, seed, gnss_sigma_m=1.5, heading_sigma_deg=0.3,
-                rudder_offset_deg=0.5, dropout=(300, 4), lat_lon_origin=None):
+def make_record(series: pd.DataFrame, heading0_deg: float, seed: int, gnss_sigma_m: float = 1.5,
+                heading_sigma_deg: float = 0.3,
+                rudder_offset_deg: float = 0.5, dropout: tuple[int, int] = (300, 4),
+                lat_lon_origin: tuple[float, float] | None = None) -> pd.DataFrame:
     """Return a noisy record DataFrame from a simulated series, rotated to start at heading0_deg."""
     rng = np.random.default_rng(seed)
     rot = math.radians(heading0_deg)
@@ -52,13 +56,13 @@ def make_record(series, heading0_deg, seed, gnss_sigma_m=1.5, heading_sigma_deg=
         record["lat_deg"], record["lon_deg"] = lat, lon
     record["heading_deg"] = heading.to_numpy()
     record["rudder_deg"] = rudder.to_numpy()
-    record["speed_kn"] = m_s_to_knots(series["speed_m_s"]).to_numpy()
+    record["speed_kn"] = np.asarray(m_s_to_knots(series["speed_m_s"]), dtype=float)
     start, length = dropout
     keep = ~((record["time_s"] > start) & (record["time_s"] <= start + length))
     return record[keep].reset_index(drop=True)
 
 
-def circle_record(seed=1):
+def circle_record(seed: int = 1) -> tuple[pd.DataFrame, str, dict[str, Any]]:
     """Return (record DataFrame, header text, clean metrics) of a synthetic 35 deg port circle."""
     trial = circle_test(rudder_deg=35, execute_s=60, duration_s=900, sample_s=1.0)
     record = make_record(trial.series, heading0_deg=20.0, seed=seed, lat_lon_origin=(57.70, 11.90))
@@ -68,7 +72,7 @@ def circle_record(seed=1):
     return record, header, {**trial.metrics, "execute_s": 60.0}
 
 
-def zigzag_record(seed=2):
+def zigzag_record(seed: int = 2) -> tuple[pd.DataFrame, str, dict[str, Any]]:
     """Return (record DataFrame, header text, clean metrics) of a synthetic 10/10 zig-zag."""
     trial = zigzag_test(rudder_deg=10, heading_deg=10, reversals=4, sample_s=1.0)
     series = _with_approach(trial.series, 30.0)
@@ -79,7 +83,7 @@ def zigzag_record(seed=2):
     return record, header, {**trial.metrics, "execute_s": 30.0}
 
 
-def write(path, record, header):
+def write(path: str | os.PathLike[str], record: pd.DataFrame, header: str) -> None:
     """Write a record with its header comment lines to a CSV file."""
     with open(path, "w") as handle:
         handle.write(header)
@@ -184,7 +188,7 @@ def _noisy(series, heading0_deg, seed, gnss, hdg, rudder_sigma, offset, dropout,
     return record
 
 
-def circle_helm_record(seed=3):
+def circle_helm_record(seed: int = 3) -> tuple[pd.DataFrame, str, dict[str, Any]]:
     """Return (record, header, true metrics) of a 35 deg starboard circle after an approach of
     300 s with helm corrections; GNSS at 1 Hz, execute at t = 300 s."""
     trial = circle_test(rudder_deg=-35, execute_s=60, duration_s=900, sample_s=1.0)
@@ -198,7 +202,7 @@ def circle_helm_record(seed=3):
     return record, header, {**trial.metrics, "execute_s": 300.0}
 
 
-def circle_step_record(seed=4):
+def circle_step_record(seed: int = 4) -> tuple[pd.DataFrame, str, dict[str, Any]]:
     """Return (record, header, true metrics) of a 35 deg port circle with a step rudder (the
     whole angle between two samples) at t = 60.4 s; local metres at 1 Hz."""
     trial = circle_test(rudder_deg=35, execute_s=60.4, rate_deg_s=None, duration_s=900, sample_s=0.2)
@@ -211,7 +215,7 @@ def circle_step_record(seed=4):
     return record, header, {**trial.metrics, "execute_s": 60.4}
 
 
-def zigzag_drift_record(seed=5):
+def zigzag_drift_record(seed: int = 5) -> tuple[pd.DataFrame, str, dict[str, Any]]:
     """Return (record, header, true metrics) of a 10/10 zig-zag with the first rudder to starboard
     (the port zig-zag mirrored) after an approach of 240 s with a slow heading drift from wind and
     helm corrections; GNSS at 1 Hz, execute at t = 240 s."""
@@ -228,7 +232,7 @@ def zigzag_drift_record(seed=5):
     return record, header, {**trial.metrics, "execute_s": 240.0}
 
 
-def model_scale(ship_L_m=None):
+def model_scale(ship_L_m: float | None = None) -> float:
     """Return lambda, the Froude scale of the VLCC's free-running model (MODEL_L_M long)."""
     from ..ship import default_ship
     return (default_ship().L_m if ship_L_m is None else ship_L_m) / MODEL_L_M
@@ -256,7 +260,7 @@ def _model_record(trial, execute_s, heading0_deg, seed, noise, maneuver):
     return record, header, {**_scaled_truth(trial.metrics, scale), "execute_s": 200.0 / root}
 
 
-def model_circle_record(seed=6):
+def model_circle_record(seed: int = 6) -> tuple[pd.DataFrame, str, dict[str, Any]]:
     """Return (record, header, true metrics at model scale) of the 35 deg port circle of the VLCC's
     3.5 m model: Froude-scaled, 10 Hz, helm corrections before the execute, local metres."""
     trial = circle_test(rudder_deg=35, execute_s=60, duration_s=900, sample_s=_model_sample_s(model_scale()))
@@ -264,7 +268,7 @@ def model_circle_record(seed=6):
     return _model_record(trial, 60.0, 10.0, seed, noise, "35 deg port turning circle")
 
 
-def model_zigzag_record(seed=7):
+def model_zigzag_record(seed: int = 7) -> tuple[pd.DataFrame, str, dict[str, Any]]:
     """Return (record, header, true metrics at model scale) of the 10/10 zig-zag of the VLCC's
     3.5 m model: Froude-scaled, 10 Hz, helm corrections before the execute, local metres."""
     trial = zigzag_test(rudder_deg=10, heading_deg=10, reversals=4, sample_s=_model_sample_s(model_scale()))
