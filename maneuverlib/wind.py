@@ -178,10 +178,8 @@ def coefficient_table(windage: Windage, L_m: float, B_m: float) -> tuple[np.ndar
 
     Parameters
     ----------
-    windage : Windage
-        The ship's above-water geometry.
-    L_m, B_m : float
-        Length and beam in m (> 0).
+    windage, L_m, B_m : Windage, float, float
+        As for :func:`regression_parameters`.
 
     Returns
     -------
