@@ -15,7 +15,7 @@ EXAMPLE_NAMES = {
     "my_ship.toml": "the user's own copy of the ship file (README.md)",
     "our_trial_2027.csv": "a record the student will add (notebook m1)",
     "x.csv": "an example argument in a docstring (datafiles.py)",
-    "RECORD.csv": "the placeholder of the `evaluate` command's record argument (maneuverlib/cli/records.py, docs, m1)",
+    "RECORD.csv": "the placeholder of the `evaluate` command's record argument (maneuverlib/cli_records.py, docs, m1)",
     "trial.csv": "an example record name in notebook m1's instructions",
     "big.csv": "the scratch record the records benchmark writes and deletes",
     "06_circle_test.updated-2027-03-01.ipynb": "the example of an update offered beside a copy (README)",

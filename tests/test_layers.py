@@ -1,8 +1,8 @@
 """The house's import graph: no cycle, no import back up a layer, no private name taken from another module.
 
 Layers, bottom up: the physics (``maneuverlib/*.py`` and ``maneuverlib/records/``), ``teach/``,
-``course/``, and the entry points (``__init__``, ``cli/``, ``__main__``). Every import counts, also
-one inside a function.
+``course/``, and the entry points (``__init__``, ``cli`` and its ``cli_*`` families, ``__main__``).
+Every import counts, also one inside a function.
 """
 import ast
 from pathlib import Path
@@ -26,7 +26,7 @@ MODULES = {_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
 
 def layer(module):
     """Return the layer of a module: 0 physics, 1 teach, 2 course, 3 entry points."""
-    if module in ENTRY or module.startswith("maneuverlib.cli."):
+    if module in ENTRY or module.startswith("maneuverlib.cli_"):
         return 3
     if module.startswith("maneuverlib.course"):
         return 2

@@ -6,10 +6,10 @@ import math
 from collections.abc import Callable
 from typing import Any, NoReturn
 
-from .. import validate
-from ..environment import DIRECTION_RANGE_DEG, MAX_CURRENT_KN, MAX_WIND_KN, Environment
-from ..ship import Ship
-from ..units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, MAX_SPEED_KN, MIN_SPEED_KN, rudder_range_text
+from . import validate
+from .environment import DIRECTION_RANGE_DEG, MAX_CURRENT_KN, MAX_WIND_KN, Environment
+from .ship import Ship
+from .units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, MAX_SPEED_KN, MIN_SPEED_KN, rudder_range_text
 
 
 class Parser(argparse.ArgumentParser):
@@ -105,7 +105,7 @@ def rate(args: argparse.Namespace) -> float | None:
 
 def ship(args: argparse.Namespace) -> Ship | None:
     """Return the ship of --ship FILE, or None (the default)."""
-    from ..ship import load_ship
+    from .ship import load_ship
     return load_ship(args.ship) if args.ship is not None else None
 
 

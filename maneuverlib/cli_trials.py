@@ -9,32 +9,32 @@ from collections.abc import Callable
 
 import pandas as pd
 
-from .. import validate
-from ..autopilot import TARGET_HEADING_RANGE_DEG
-from ..results import TrialResult
-from ..units import MAX_RUDDER_DEG
-from .options import (
-                      environment,
-                      environment_options,
-                      float_list,
-                      json_safe,
-                      number,
-                      print_values,
-                      rate,
-                      rate_options,
-                      ship,
-                      ship_file_option,
-                      ship_options,
-                      size,
-                      speed_option,
+from . import validate
+from .autopilot import TARGET_HEADING_RANGE_DEG
+from .cli_options import (
+    environment,
+    environment_options,
+    float_list,
+    json_safe,
+    number,
+    print_values,
+    rate,
+    rate_options,
+    ship,
+    ship_file_option,
+    ship_options,
+    size,
+    speed_option,
 )
+from .results import TrialResult
+from .units import MAX_RUDDER_DEG
 
 Add = Callable[[str, Callable, str], argparse.ArgumentParser]
 
 
 def cmd_drop(args: argparse.Namespace) -> None:
     """Print the fall time and terminal speed of the dropped ball (Exercise 1)."""
-    from ..balls import drop
+    from .balls import drop
     result = drop()
     print_values({"fall_time_s": result.fall_time_s, "terminal_speed_m_s": result.terminal_speed_m_s},
                  args.json, "Table-tennis ball dropped from 10 m (Exercise 1)")
@@ -42,7 +42,7 @@ def cmd_drop(args: argparse.Namespace) -> None:
 
 def cmd_throw(args: argparse.Namespace) -> None:
     """Print the range, flight time and apex of the thrown ball (Exercise 2)."""
-    from ..balls import throw
+    from .balls import throw
     result = throw(drag=args.drag)
     print_values({"range_m": result.range_m, "flight_time_s": result.flight_time_s, "apex_m": result.apex_m},
                  args.json, f"Thrown ball, {'with' if args.drag else 'without'} drag (Exercise 2)")
@@ -50,7 +50,7 @@ def cmd_throw(args: argparse.Namespace) -> None:
 
 def cmd_run(args: argparse.Namespace) -> None:
     """Print the final state of a straight run with a fixed rudder (Exercise 4)."""
-    from ..maneuvers import straight_run
+    from .maneuvers import straight_run
     result = straight_run(ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
                           duration_s=args.duration_s)
     print_values(result.metrics, args.json, f"Final state after {result.settings['duration_s']:g} s (Exercise 4)")
@@ -58,7 +58,7 @@ def cmd_run(args: argparse.Namespace) -> None:
 
 def cmd_circle(args: argparse.Namespace) -> None:
     """Print the turning circle's metrics (Exercise 6)."""
-    from ..maneuvers import circle_test
+    from .maneuvers import circle_test
     result = circle_test(ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
                          execute_s=args.execute_s, rate_deg_s=rate(args), duration_s=args.duration_s,
                          environment=environment(args))
@@ -67,7 +67,7 @@ def cmd_circle(args: argparse.Namespace) -> None:
 
 def cmd_zigzag(args: argparse.Namespace) -> None:
     """Print the zig-zag's metrics (Exercise 7)."""
-    from ..maneuvers import zigzag_test
+    from .maneuvers import zigzag_test
     result = zigzag_test(ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg,
                          heading_deg=args.heading_deg, rate_deg_s=rate(args), first_rudder=args.first_rudder,
                          environment=environment(args))
@@ -78,7 +78,7 @@ def cmd_zigzag(args: argparse.Namespace) -> None:
 
 def cmd_autopilot(args: argparse.Namespace) -> None:
     """Print the autopilot's course keeping or course change (notebook 09)."""
-    from ..autopilot import autopilot_test, holds_heading
+    from .autopilot import autopilot_test, holds_heading
     result = autopilot_test(ship(args), speed_kn=args.speed_kn, heading_deg=args.heading_deg,
                             duration_s=args.duration_s, environment=environment(args), rate_deg_s=rate(args))
     what = "course keeping" if args.heading_deg == 0 else f"course change of {args.heading_deg:+g} deg"
@@ -104,7 +104,7 @@ def not_steady(args: argparse.Namespace, result: TrialResult, what: str) -> int:
 
 def cmd_spiral(args: argparse.Namespace) -> int:
     """Print the direct spiral's metrics; return 1 if a step never became steady."""
-    from ..stability_trials import DEFAULT_SPIRAL_STEPS_DEG, spiral_test
+    from .stability_trials import DEFAULT_SPIRAL_STEPS_DEG, spiral_test
     steps = args.rudder_steps_deg or DEFAULT_SPIRAL_STEPS_DEG
     result = spiral_test(ship(args), speed_kn=args.speed_kn, rudder_steps_deg=steps, rate_deg_s=rate(args))
     points = result.points
@@ -119,7 +119,7 @@ def cmd_spiral(args: argparse.Namespace) -> int:
 
 def cmd_reverse_spiral(args: argparse.Namespace) -> int:
     """Print the reverse spiral's metrics; return 1 if a target never settled."""
-    from ..stability_trials import reverse_spiral_test
+    from .stability_trials import reverse_spiral_test
     result = reverse_spiral_test(ship(args), speed_kn=args.speed_kn, yaw_rates_deg_s=args.yaw_rates_deg_s,
                                  rate_deg_s=rate(args))
     print_values(json_safe(result.metrics), args.json, "Reverse (Bech) spiral: mean rudder at each yaw rate")
@@ -128,7 +128,7 @@ def cmd_reverse_spiral(args: argparse.Namespace) -> int:
 
 def cmd_pullout(args: argparse.Namespace) -> int:
     """Print the pull-out's metrics; return 1 if a side never became steady."""
-    from ..stability_trials import pullout_test
+    from .stability_trials import pullout_test
     result = pullout_test(ship(args), speed_kn=args.speed_kn, rudder_deg=args.rudder_deg, rate_deg_s=rate(args))
     print_values(json_safe(result.metrics), args.json, f"Pull-out from +-{abs(args.rudder_deg):g} deg turns")
     return not_steady(args, result, "sides")
@@ -136,7 +136,7 @@ def cmd_pullout(args: argparse.Namespace) -> int:
 
 def cmd_criteria(args: argparse.Namespace) -> None:
     """Print the IMO criteria table of the ship."""
-    from ..criteria import imo_criteria
+    from .criteria import imo_criteria
     table = imo_criteria(ship(args)).table
     if args.json:
         rows = table.reset_index().to_dict(orient="records")

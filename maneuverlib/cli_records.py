@@ -7,24 +7,24 @@ import sys
 from importlib.resources.abc import Traversable
 from pathlib import Path
 
-from .. import validate
-from ..records import RecordEvaluation
-from ..units import MAX_RUDDER_DEG
-from .options import number, print_values, size
-from .trials import Add
+from . import validate
+from .cli_options import number, print_values, size
+from .cli_trials import Add
+from .records import RecordEvaluation
+from .units import MAX_RUDDER_DEG
 
 
 def record_path(text: str) -> str | Traversable:
     """Return the record's path: a file, or else the name of a sample record shipped with the library."""
-    from ..datafiles import data_path
+    from .datafiles import data_path
     sample = data_path("trials", text)
     return sample if not Path(text).exists() and Path(text).name == text and sample.is_file() else text
 
 
 def cmd_evaluate(args: argparse.Namespace) -> None:
     """Print a record's metrics (and its IMO verdict with --length-m); write its figure with --plot."""
-    from .. import records
-    from ..criteria import judge
+    from . import records
+    from .criteria import judge
     evaluation = records.evaluate(record_path(args.record), args.trial, angle_deg=args.angle_deg,
                                   execute_s=args.execute_s, length_m=args.length_m)
     m = evaluation.metrics
@@ -73,7 +73,7 @@ def plot_path(text: str) -> Path:
 
 def save_record_plot(evaluation: RecordEvaluation, text: str) -> None:
     """Write the diagnostic figure of a record evaluation to the file text, or raise InputError."""
-    from .. import plots, records
+    from . import plots, records
     path = plot_path(text)
     import matplotlib.pyplot as plt
     figure = (plots.record_circle(evaluation).figure if evaluation.kind == "circle"

@@ -4,13 +4,13 @@ when run."""
 import argparse
 from typing import Any
 
-from .. import validate
+from . import validate
 
 
 def cmd_student(args: argparse.Namespace) -> None:
     """Write the student edition (or, with --nbgrader, an nbgrader source); print the files written."""
-    from ..course.nbcourse import resolve_notebooks
-    from ..course.student import build_nbgrader_source, build_student_edition
+    from .course.nbcourse import resolve_notebooks
+    from .course.student import build_nbgrader_source, build_student_edition
     if args.nbgrader:
         names = resolve_notebooks(args.notebooks) if args.notebooks else None   # paths, names or numbers
         written = build_nbgrader_source(args.out, names=names, force=args.force)
@@ -25,7 +25,7 @@ def cmd_student(args: argparse.Namespace) -> None:
 
 def cmd_course(args: argparse.Namespace) -> None:
     """Set up an nbgrader course; print its configuration file and the next commands."""
-    from ..course.nbcourse import setup_course
+    from .course.nbcourse import setup_course
     config = setup_course(args.out, args.assignment, args.notebooks, students_csv=args.students,
                           exchange_dir=args.exchange, force=args.force)
     print(config)
@@ -35,7 +35,7 @@ def cmd_course(args: argparse.Namespace) -> None:
 
 def cmd_report(args: argparse.Namespace) -> None:
     """Build the M3 report; print the HTML file and the PDF (or why there is none)."""
-    from ..course.report import build_report
+    from .course.report import build_report
     files = build_report(args.out, force=args.force)
     print(files.html)
     print(files.pdf if files.pdf else "no PDF: no Chromium found (Debian: apt-get install chromium)")

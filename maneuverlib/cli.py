@@ -1,15 +1,15 @@
 """The command line: `python -m maneuverlib SUBCOMMAND [options]` (see --help).
 
-The subcommands come in families, a module each: :mod:`.trials` (the exercises and trials),
-:mod:`.records` (`evaluate`, Assignment M1) and :mod:`.course` (the course tooling); :mod:`.options`
-holds what they share.
+The subcommands come in families, a module each: :mod:`maneuverlib.cli_trials` (the exercises and
+trials), :mod:`maneuverlib.cli_records` (`evaluate`, Assignment M1) and :mod:`maneuverlib.cli_course`
+(the course tooling); :mod:`maneuverlib.cli_options` holds what they share.
 """
 import argparse
 import sys
 from collections.abc import Callable, Sequence
 
-from . import course, records, trials
-from .options import Parser
+from . import cli_course, cli_records, cli_trials
+from .cli_options import Parser
 
 __all__ = ["build_parser", "main"]
 
@@ -28,9 +28,9 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--json", action="store_true", help="print JSON instead of a table")
         return p
 
-    trials.add_commands(add)
-    records.add_commands(add)
-    course.add_commands(sub)
+    cli_trials.add_commands(add)
+    cli_records.add_commands(add)
+    cli_course.add_commands(sub)
     return parser
 
 
