@@ -1,13 +1,13 @@
 """Self-check of notebook 09's exercise: one step of the heading autopilot's PID.
 
 Built like the checks of :mod:`maneuverlib.teach.selfcheck` (and reusing its comparison): the
-reference is the library's own :func:`maneuverlib.autopilot.pid_step`; each usual mistake (a sign,
+reference is the library's own :func:`maneuverlib.heading_pid.pid_step`; each usual mistake (a sign,
 degrees for radians, no saturation, no anti-windup) is written out, so that an answer making it
 is told which one.
 """
 import math
 
-from .. import autopilot
+from .. import autopilot, heading_pid
 from ..autopilot import INTEGRATION_BAND_RAD, nomoto_gains, pid_step
 from .compare import compare
 
@@ -93,6 +93,6 @@ def heading_pid_check(student):
          "change winds it up", no_band),
         ("the integral is updated before the command uses it: the command uses the integral so far", integral_first),
     ]
-    return compare("heading_pid", student, pid_step, _cases(), mistakes, modules=(autopilot,),
+    return compare("heading_pid", student, pid_step, _cases(), mistakes, modules=(autopilot, heading_pid),
                     describe=lambda c: f"error {math.degrees(c[1]):g} deg, yaw rate {math.degrees(c[2]):g} deg/s, "
                                        f"integral {math.degrees(c[3]):g} deg s, limit {math.degrees(c[5]):g} deg")

@@ -1,11 +1,11 @@
 """Self-check of notebook 08's exercise: the steadiness criterion of the spiral test.
 
 Built like the checks of :mod:`maneuverlib.teach.selfcheck` (and reusing its comparison): the
-reference is the library's own :func:`maneuverlib.stability_trials.is_steady`.
+reference is the library's own :func:`maneuverlib.steady_hold.is_steady`.
 """
 import numpy as np
 
-from .. import stability_trials
+from .. import stability_trials, steady_hold
 from ..stability_trials import is_steady
 from .compare import compare
 
@@ -47,6 +47,6 @@ def is_steady_check(student):
         ("only the last two samples are compared: the window is window_s seconds long", last_two),
         ("a record shorter than one window counts as steady: it must return False", no_length),
     ]
-    return compare("is_steady", student, is_steady, _cases(), mistakes, modules=(stability_trials,),
+    return compare("is_steady", student, is_steady, _cases(), mistakes, modules=(stability_trials, steady_hold),
                     describe=lambda c: f"a record of {c[0][-1] - c[0][0]:g} s, window {c[2]:g} s, "
                                        f"tolerance {c[3]:g} deg/s")
