@@ -11,6 +11,7 @@ Sign convention as everywhere in the course: positive rudder turns to port, so `
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -18,6 +19,7 @@ from scipy.optimize import brentq, fsolve
 
 from . import validate
 from .abs_model import prepare
+from .docstrings import shared_doc
 from .ship import Ship, ship_or_default
 from .units import knots_to_m_s
 
@@ -51,18 +53,18 @@ class SteadyTurnCurve:
     folds: tuple
     zero_rudder_deg_s: tuple
     speed_kn: float
-    ship: object = field(default=None, repr=False)
+    ship: Any = field(default=None, repr=False)  # the Ship the curve belongs to
     # ((r in rad/s, [u/u_c, v/u_c, delta]), ...): the dense continuation in ascending r
     walk: tuple = field(default=(), repr=False)
 
-    def yaw_rates_at(self, rudder_deg):
+    def yaw_rates_at(self, rudder_deg: float) -> list[float]:
         """Return the yaw rates (deg/s, ascending) of every steady turn at rudder_deg on the curve."""
         target = math.radians(validate.finite("rudder_deg", rudder_deg))
         model, u_c = prepare(self.ship), knots_to_m_s(self.speed_kn)
         return _rudder_crossings(model, u_c, self.walk, target)
 
     @property
-    def loop_width_deg(self):
+    def loop_width_deg(self) -> float:
         """Return the rudder range (deg) between the two folds, 0 when the curve has none."""
         if len(self.folds) < 2:
             return 0.0
@@ -167,6 +169,7 @@ def _rudder_crossings(model, u_c, walk, target):
     return tuple(rates)
 
 
+@shared_doc
 def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
                       yaw_rates_deg_s: Sequence[float] | None = None,
                       max_rudder_deg: float = 35.0) -> SteadyTurnCurve:
@@ -181,10 +184,8 @@ def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
     yaw_rates_deg_s : sequence of float or None, optional
         Yaw rates (deg/s, each within +-2) to tabulate; None, the default, walks out on both sides
         until the rudder passes ``max_rudder_deg`` or no steady turn exists.
@@ -266,6 +267,7 @@ class NeutralRudder:
     v_m_s: float
 
 
+@shared_doc
 def neutral_rudder(ship: Ship | None = None, speed_kn: float = 15.0) -> NeutralRudder:
     """Return the NeutralRudder of the steady straight course (r = 0) at command speed_kn.
 
@@ -274,10 +276,8 @@ def neutral_rudder(ship: Ship | None = None, speed_kn: float = 15.0) -> NeutralR
 
     Parameters
     ----------
-    ship : Ship or None, optional
-        The ship (from ``load_ship`` or ``modified``); None, the default, is the course's VLCC.
-    speed_kn : float, optional
-        Approach (command) speed in knots, 0.5 to 30 kn; default 15.
+    {{ship}}
+    {{speed_kn}}
 
     Returns
     -------
