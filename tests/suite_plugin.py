@@ -80,11 +80,13 @@ def pytest_ignore_collect(collection_path, config):
 
 
 def pytest_collection_modifyitems(items):
-    """Mark the tests that SLOW lists as slow."""
+    """Mark the tests that SLOW lists as slow, and put the notebook runs first: each is one long item
+    (a kernel), so on 2 workers it runs beside the many short tests instead of alone at the end."""
     for item in items:
         names = SLOW.get(item.path.name)
         if names is not None and (not names or item.name.startswith(names)):
             item.add_marker(pytest.mark.slow)
+    items.sort(key=lambda item: not isinstance(item, NotebookRun))
 
 
 def pytest_sessionfinish(session):
