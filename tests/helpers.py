@@ -1,6 +1,11 @@
-"""Helpers several test files share (one copy each): a ship-file variant, a PNG's size, a free port."""
+"""Helpers several test files share (one copy each): a ship-file variant, a PNG's size, a free port,
+a record resampled or scaled by Froude."""
+import math
 import socket
 import struct
+
+import numpy as np
+import pandas as pd
 
 from maneuverlib.ship import default_ship_path
 
@@ -24,3 +29,21 @@ def free_port():
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))
         return sock.getsockname()[1]
+
+
+def resampled_record(frame, t):
+    """Return a record frame linearly interpolated to the times t, the heading unwrapped first (a
+    heading interpolated across its wrap from 359 to 0 deg would sweep through 180)."""
+    unwrapped = np.degrees(np.unwrap(np.radians(frame["heading_deg"])))
+    columns = {c: np.interp(t, frame.time_s, unwrapped if c == "heading_deg" else frame[c]) for c in frame.columns}
+    columns["heading_deg"] = np.mod(columns["heading_deg"], 360.0)
+    return pd.DataFrame(columns)
+
+
+def froude_copy(frame, scale):
+    """Return a copy of a record frame at model scale 1:scale (times and speeds / sqrt(scale), positions / scale)."""
+    copy = frame.copy()
+    copy["time_s"] /= math.sqrt(scale)
+    copy[["north_m", "east_m"]] /= scale
+    copy["speed_kn"] /= math.sqrt(scale)
+    return copy

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import froude_copy, resampled_record
 from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
 
@@ -340,29 +341,12 @@ ZIGZAG_METRICS = records.evaluate(ZIGZAG_RECORD, "zigzag").metrics
 CIRCLE_METRICS = records.evaluate(records.clean_record(CIRCLE_FRAME, "circle"), "circle").metrics
 
 
-def _resampled(frame, t):
-    """Return a record frame linearly interpolated to the times t, the heading unwrapped first (a
-    heading interpolated across its wrap from 359 to 0 deg would sweep through 180)."""
-    unwrapped = np.degrees(np.unwrap(np.radians(frame["heading_deg"])))
-    columns = {c: np.interp(t, frame.time_s, unwrapped if c == "heading_deg" else frame[c]) for c in frame.columns}
-    columns["heading_deg"] = np.mod(columns["heading_deg"], 360.0)
-    return pd.DataFrame(columns)
-
-
-def _froude(frame, scale):
-    copy = frame.copy()
-    copy["time_s"] /= math.sqrt(scale)
-    copy[["north_m", "east_m"]] /= scale
-    copy["speed_kn"] /= math.sqrt(scale)
-    return copy
-
-
 @kept
 @FEW
 @given(scale=st.floats(1.0, 400.0), kind=st.sampled_from(["zigzag", "circle"]))
 def test_a_froude_scaled_record_gives_the_metrics_scaled(scale, kind):
     frame, full = (ZIGZAG_FRAME, ZIGZAG_METRICS) if kind == "zigzag" else (CIRCLE_FRAME, CIRCLE_METRICS)
-    model = completes(lambda: records.evaluate(records.clean_record(_froude(frame, scale), "model",
+    model = completes(lambda: records.evaluate(records.clean_record(froude_copy(frame, scale), "model",
                                                                     max_gap_s=5.0 / math.sqrt(scale)), kind),
                       ["model: "])
     if model is None:
@@ -393,7 +377,7 @@ def test_zigzag_metrics_do_not_depend_on_the_sampling(step, offset, rate):
     # keep every step-th sample (from offset), or resample the 1 Hz record to 2 Hz by interpolation
     if rate == 0.5:
         t = np.arange(ZIGZAG_FRAME.time_s.iloc[0], ZIGZAG_FRAME.time_s.iloc[-1], 0.5)
-        frame = _resampled(ZIGZAG_FRAME, t)
+        frame = resampled_record(ZIGZAG_FRAME, t)
     else:
         frame = ZIGZAG_FRAME.iloc[offset::step].reset_index(drop=True)
     evaluation = completes(lambda: records.evaluate(records.clean_record(frame, "resampled", max_gap_s=12.0),

@@ -6,6 +6,7 @@ import matplotlib
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import froude_copy
 from scipy.integrate import solve_ivp
 
 from maneuverlib import default_ship, plots, records
@@ -89,20 +90,12 @@ def test_given_execute_of_a_zigzag_takes_the_first_rudder_side_from_just_after_i
     assert given.metrics["overshoots_deg"][0] == pytest.approx(16.65, abs=0.3)
 
 
-def _froude_copy(frame, scale):
-    copy = frame.copy()
-    copy["time_s"] /= math.sqrt(scale)
-    copy[["north_m", "east_m"]] /= scale
-    copy["speed_kn"] /= math.sqrt(scale)
-    return copy
-
-
 @pytest.mark.parametrize("kind, name", [("circle", "synthetic_circle_35_port_step.csv"),
                                         ("zigzag", "synthetic_zigzag_10_10.csv")])
 def test_froude_scaled_record_gives_the_full_scale_metrics_scaled_back(kind, name):
     full = pd.read_csv(TRIALS / name, comment="#")
     scale = 64.0
-    model = records.clean_record(_froude_copy(full, scale), "model", max_gap_s=5.0 / 8)
+    model = records.clean_record(froude_copy(full, scale), "model", max_gap_s=5.0 / 8)
     big = records.clean_record(full, "full")
     assert model.smooth_s == pytest.approx(big.smooth_s / 8, rel=1e-9)
     a, b = records.evaluate(big, kind).metrics, records.evaluate(model, kind).metrics

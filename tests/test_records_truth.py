@@ -7,6 +7,7 @@ import os
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import resampled_record
 
 from maneuverlib import cli, records, zigzag_test
 from maneuverlib.datafiles import data_dir
@@ -28,15 +29,6 @@ def zigzag_20():
     series = synthetic._with_realistic_approach(trial.series, 0.0, EXECUTE_20_S, np.random.default_rng(11), 0.5)
     noise = dict(gnss=1.5, hdg=0.3, rudder_sigma=0.2, offset=0.5, dropout=(300, 3))
     return synthetic._noisy(series, 40.0, 11, **noise), trial.metrics
-
-
-def _resampled(frame, t):
-    """Return a record frame linearly interpolated to the times t, the heading unwrapped first (a
-    heading interpolated across its wrap from 359 to 0 deg would sweep through 180)."""
-    unwrapped = np.degrees(np.unwrap(np.radians(frame["heading_deg"])))
-    columns = {c: np.interp(t, frame.time_s, unwrapped if c == "heading_deg" else frame[c]) for c in frame.columns}
-    columns["heading_deg"] = np.mod(columns["heading_deg"], 360.0)
-    return pd.DataFrame(columns)
 
 
 def _every(frame, k):
@@ -100,7 +92,7 @@ def test_a_2_hz_record_places_the_execute_within_half_a_second(zigzag_20):
     assert native.metrics["execute_s"] == pytest.approx(EXECUTE_20_S, abs=0.5)  # was 2.1 s early
     frame = pd.read_csv(ZIGZAG_10, comment="#")
     t = np.arange(frame.time_s.iloc[0], frame.time_s.iloc[-1], 0.5)  # the shipped 1 Hz record resampled to 2 Hz
-    upsampled = _resampled(frame, t)
+    upsampled = resampled_record(frame, t)
     evaluation = records.evaluate(records.clean_record(upsampled, "10/10 at 2 Hz"), "zigzag")
     assert evaluation.metrics["execute_s"] == pytest.approx(30.0, abs=0.5)
     assert evaluation.metrics["check_heading_deg"] == 10.0
