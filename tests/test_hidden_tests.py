@@ -1,5 +1,5 @@
 """The graded release's hidden tests decide alone, in the cell, with numpy: for the exercises graded since
-notebooks 08, 09 and M1 (the nbgrader round trip, test_nbgrader.py, runs notebook 01's).
+notebooks 08, 09 and M1 (the nbgrader round trip, test_nbgrader.py, runs those of 01, 04, 06 and 07).
 
 The hidden region of each graded check cell is run (without the visible check, which a student could
 patch) on the key's answer (passes), a wrong answer (fails: differs from the stored values) and an
@@ -57,3 +57,16 @@ def test_the_hidden_test_passes_the_key_and_fails_a_wrong_and_a_delegated_answer
         exec(answer, ns)
         with pytest.raises(AssertionError, match=words):
             exec(hidden, ns)
+
+
+def test_every_graded_cell_of_every_notebook_carries_a_hidden_test_and_m2_m3_are_graded_by_hand():
+    graded = {}
+    for path in sorted(ROOT.glob("*.ipynb")):
+        nb, _ = nbgrader_notebook(nbformat.read(path, as_version=4), path.stem)
+        checks = [c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade")]
+        assert all(HIDDEN.search(c.source) for c in checks), path.name
+        graded[path.stem] = len(checks)
+    # The assignments' answers are free-form (the student's own system, the report's summary): no autograded
+    # cell, so nothing to hide; an instructor grades them by hand.
+    assert graded["m2_own_problem"] == graded["m3_report"] == 0
+    assert all(graded[stem] >= 1 for stem in CASES)

@@ -40,6 +40,7 @@ def _with(notebook, defines, old, new, count=1, needs=()):
 
 
 NB04, NB01, NB06 = "04_nonlinear_abs_model.ipynb", "01_free_fall.ipynb", "06_circle_test.ipynb"
+NB07 = "07_zigzag_test.ipynb"
 M1 = "m1_full_scale_trial.ipynb"
 M1_RETURN = "return advance, turn * across_90, turn * along_across(crossing(180.0))[1]"
 M1_CROSSING = "return t[k - 1] + (t[k] - t[k - 1]) * a / (a - b)"
@@ -54,6 +55,8 @@ SWAPPED = ("return dx * math.cos(psi_e) + dy * math.sin(psi_e), abs(-dx * math.s
            "return abs(-dx * math.sin(psi_e) + dy * math.cos(psi_e)), dx * math.cos(psi_e) + dy * math.sin(psi_e)")
 ACROSS = "return abs(-(x_180 - x_e) * math.sin(psi_e) + (y_180 - y_e) * math.cos(psi_e))"
 ALL_SETS = "i = 0 if eta >= 2 else 1 if eta >= 0 else 2 if eta >= -1 else 3"
+OVERSHOOT = "result.append(float(np.max(side * change[k:end])) - check_deg)"
+FIRST_RUDDER = "command, side = math.radians(rudder_deg), -1.0"
 
 # name -> (check, (notebook, function, old, new, count, cells it needs), words the verdict must hold)
 MISTAKES = {
@@ -87,6 +90,12 @@ MISTAKES = {
     "straight-line distance": (selfcheck.tactical_diameter, (NB06, "tactical_diameter", ACROSS,
                                                              "return math.hypot(x_180 - x_e, y_180 - y_e)", 1, ()),
                                "straight-line distance"),
+    "overshoot from zero": (selfcheck.overshoots, (NB07, "overshoots", OVERSHOOT,
+                                                   "result.append(float(np.max(side * change[k:end])))", 1, ()),
+                            "the extremes of the heading change"),
+    "first rudder to starboard": (selfcheck.zigzag_run, (NB07, "my_zigzag_test", FIRST_RUDDER,
+                                                         "command, side = -math.radians(rudder_deg), 1.0", 1, ()),
+                                  "the first rudder goes to starboard"),
     # M1: the turning distances from a cleaned record
     "M1 signed distances": (selfcheck.record_turning, (M1, "record_turning", M1_RETURN,
                                                         "return advance, across_90, along_across(crossing(180.0))[1]",
