@@ -6,6 +6,7 @@ import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+import figure_audit
 from helpers import png_size
 from matplotlib.lines import Line2D
 from matplotlib.text import Text
@@ -298,6 +299,13 @@ def _collisions(explorer):
             for (a, ta), (b, tb) in zip(boxes, boxes[1:]):
                 if a.padded(2).overlaps(b):
                     found.append(f"tick labels {ta!r} and {tb!r} collide")
+    for ax in explorer.figure.axes:   # a label on the data stays inside its axes: none is cut by a frame
+        frame = ax.get_window_extent(renderer)
+        for text in ax.texts:
+            box = text.get_window_extent(renderer)
+            if text.get_visible() and text.get_text().strip() and not (
+                    frame.x0 - 1 <= box.x0 and box.x1 <= frame.x1 + 1 and frame.y0 - 1 <= box.y0 and box.y1 <= frame.y1 + 1):
+                found.append(f"label {text.get_text()!r} reaches outside its axes")
     figure_box = explorer.figure.bbox
     for text in explorer.figure.findobj(Text):
         if text.get_visible() and text.get_text().strip() and id(text) not in hidden:
@@ -319,3 +327,33 @@ def test_no_tick_labels_collide_and_no_text_is_cut_in_presentation_mode(cls):
             explorer.set_values(**dict(explorer.defaults, **{key: value}))
             found += [f"{key} = {value}: {problem}" for problem in _collisions(explorer)]
     assert not found, "\n".join(found[:8])
+
+
+@pytest.mark.parametrize("present", [False, True], ids=["notebook", "projector"])
+@pytest.mark.parametrize("cls", DASHBOARD)
+def test_the_default_plot_hides_no_data_behind_a_label_or_the_legend(cls, present):
+    explorer = cls(present=present)
+    with matplotlib.rc_context(explorer.rc):
+        assert figure_audit.inspect_figure(explorer.figure) == []
+
+
+@pytest.mark.parametrize("cls", ALL)
+def test_the_legend_lists_a_kept_run_only_while_one_is_kept(cls):
+    explorer = cls()
+
+    def listed():
+        return [t.get_text() for legend in explorer.figure.legends for t in legend.get_texts()]
+    assert "kept run (grey)" not in listed()
+    explorer.keep()
+    assert "kept run (grey)" in listed()
+    explorer.clear_kept()
+    assert "kept run (grey)" not in listed()
+
+
+def test_the_zigzag_draws_each_imo_limit_over_the_swing_it_judges_only(explorers):
+    explorer = explorers[widgets.ZigzagExplorer]
+    explorer.reset()
+    marks = explorer.result.marks
+    first, second = (line for line in explorer.imo_lines if line.get_visible())
+    assert list(first.get_xdata()) == [marks["reversal_1"].t_s, marks["reversal_2"].t_s]
+    assert list(second.get_xdata()) == [marks["reversal_2"].t_s, marks["reversal_3"].t_s]

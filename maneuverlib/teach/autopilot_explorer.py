@@ -8,7 +8,7 @@ released (``continuous_update=False``), not while they move.
 from ..autopilot import PIDGains, autopilot_test, nomoto_gains
 from ..environment import Environment
 from . import controls as ui
-from .explorer_base import Explorer, KeptLines, legend_above
+from .explorer_base import Explorer, KeptLines
 
 DURATION_S = 600.0
 
@@ -50,7 +50,7 @@ class AutopilotExplorer(Explorer):
         self.kept_rudder = KeptLines(self.ax_rudder, 1, label=None)
         self.error_line, = self.ax_error.plot([], [], color="C0", lw=2.0, label="heading error, this run")
         self.rudder_line, = self.ax_rudder.plot([], [], color="C1", lw=2.0, label="rudder, this run")
-        legend_above(figure, 3, 0.9)
+        self.legend(3, 0.9, follow=self.kept_error.lines)
         self.animate(*self.kept_error.lines, *self.kept_rudder.lines, self.error_line, self.rudder_line)
         self.scaled_axes = [self.ax_error, self.ax_rudder]
 

@@ -104,13 +104,20 @@ def table_html(rows, caption, kept_rows=None, headers=("this run", "kept")):
             f"</b></caption>{head}{''.join(body)}</table>")
 
 
+def verdict_html(text):
+    """Return one verdict line (the line a class looks for first)."""
+    return f"<div class='explorer-verdict'><b>{html.escape(text)}</b></div>"
+
+
 def criteria_html(found):
     """Return the verdict lines of IMO criteria: value, limit and pass/fail, one line each."""
     lines = []
     for c in found:
         color = PASS_COLOR if c.passed else FAIL_COLOR
-        lines.append(f"<div class='explorer-verdict' style='color:{color}'>{html.escape(c.name)}: {c.value:.2f} "
-                     f"{c.unit} (limit {c.limit:.2f}) <b>{'pass' if c.passed else 'FAIL'}</b></div>")
+        # The value, limit and verdict stay on one line: a narrow column wraps before them.
+        lines.append(f"<div class='explorer-verdict' style='color:{color}'>{html.escape(c.name)}: "
+                     f"<span style='white-space:nowrap'>{c.value:.2f} {c.unit} (limit {c.limit:.2f}) "
+                     f"<b>{'pass' if c.passed else 'FAIL'}</b></span></div>")
     return "".join(lines)
 
 

@@ -215,8 +215,29 @@ class Explorer:
         self.update()
         self.set_values(**start)
 
+    def legend(self, ncol, top, follow=()):
+        """Put the figure's legend in a band above the axes (call in ``build``). The artists of follow
+        (a kept run) are listed only while they are shown: the legend is redone when they come and go,
+        which costs a full draw - so not for an artist the main slider switches (the IMO limits)."""
+        self._legend_layout, self._legend_follow, self._legend_shown = (ncol, top), set(follow), None
+
+    def _legend_follows(self):
+        """Redo the legend if the labelled artists shown have changed; return True if it was redone."""
+        if self._legend_layout is None:
+            return False
+        shown = tuple((h, l) for ax in self.figure.axes for h, l in zip(*ax.get_legend_handles_labels())
+                      if h.get_visible() or h not in self._legend_follow)
+        if shown == self._legend_shown:
+            return False
+        for old in list(self.figure.legends):
+            old.remove()
+        legend_above(self.figure, *self._legend_layout, entries=shown)
+        self._legend_shown = shown
+        return True
+
     def _build_figure(self):
         self.animated, self.scaled_axes, self._background, self.full_redraws = [], [], None, 0
+        self._legend_layout = None
         with matplotlib.rc_context(self.rc):
             self.build(self.figure)
 
@@ -294,7 +315,7 @@ class Explorer:
         otherwise the saved background is restored and only the animated artists are drawn on it.
         """
         stale = [ax for ax in self.scaled_axes if not self._limits_hold(ax)]
-        if stale or self._background is None:
+        if self._legend_follows() or stale or self._background is None:
             for ax in stale:
                 self.autoscale(ax)
             self.canvas.draw()  # draws everything but the animated artists
@@ -350,13 +371,14 @@ class KeptLines:
                 line.set_visible(False)
 
 
-def legend_above(figure, ncol, top):
-    """Put the figure's legend in a band above the axes (it never covers the data)."""
-    handles, labels = [], []
-    for ax in figure.axes:
-        h, l = ax.get_legend_handles_labels()
-        handles += h
-        labels += l
+def legend_above(figure, ncol, top, entries=None):
+    """Put the figure's legend in a band above the axes (it never covers the data).
+
+    entries: the (artist, label) pairs to list; by default every labelled artist of the axes.
+    """
+    if entries is None:
+        entries = [(h, l) for ax in figure.axes for h, l in zip(*ax.get_legend_handles_labels())]
+    handles, labels = [h for h, _ in entries], [l for _, l in entries]
     figure.legend(handles, labels, loc="upper center", ncol=ncol, frameon=False, bbox_to_anchor=(0.5, 1.0),
                   handlelength=1.6, columnspacing=1.2, borderaxespad=0.2)
     figure.subplots_adjust(top=top)

@@ -2,7 +2,7 @@
 from ..maneuvers import neutral_rudder, straight_run
 from ..units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG
 from . import controls as ui
-from .explorer_base import Explorer, KeptLines, legend_above, track_axes
+from .explorer_base import Explorer, KeptLines, track_axes
 
 
 class RunExplorer(Explorer):
@@ -36,7 +36,8 @@ class RunExplorer(Explorer):
         figure.subplots_adjust(left=0.13, right=0.98, bottom=0.12, wspace=0.42)
         self.ax_track, self.ax_rate = figure.subplots(1, 2)
         track_axes(self.ax_track)
-        self.ax_rate.set(xlabel="time t [s]", ylabel="yaw rate r [deg/s]  (− = to port)")
+        self.ax_track.set_title("track")
+        self.ax_rate.set(xlabel="time t [s]", ylabel="yaw rate r [deg/s]  (− = to port)", title="yaw rate")
         self.ax_rate.grid(True, alpha=0.3)
         self.kept_track = KeptLines(self.ax_track, 1)
         self.kept_rate = KeptLines(self.ax_rate, 1, label=None)
@@ -45,7 +46,7 @@ class RunExplorer(Explorer):
         self.execute_mark, = self.ax_track.plot([], [], "k^", ms=8, label="execute")
         self.rate_line, = self.ax_rate.plot([], [], color="C0", lw=2.0)
         self.ax_rate.axhline(0.0, color="k", lw=0.8)
-        legend_above(figure, 4, 0.9)
+        self.legend(4, 0.84, follow=[*self.kept_track.lines, self.execute_mark])
         self.animate(*self.kept_track.lines, *self.kept_rate.lines, self.track_line, self.start_mark,
                      self.execute_mark, self.rate_line)
         self.scaled_axes = [self.ax_track, self.ax_rate]

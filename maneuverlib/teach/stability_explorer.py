@@ -13,7 +13,7 @@ from ..linear import stability_index
 from ..ship import modified, ship_or_default
 from ..steady_turn import steady_turn_curve
 from . import controls as ui
-from .explorer_base import Explorer, KeptLines, legend_above
+from .explorer_base import Explorer, KeptLines
 
 PORT_LABEL_RUDDER = "rudder angle δ [deg] (+ = port)"
 PORT_LABEL_YAW = "yaw rate to port −r [deg/s]"
@@ -94,8 +94,7 @@ class StabilityExplorer(Explorer):
     def build(self, figure):
         figure.subplots_adjust(left=0.13, right=0.98, bottom=0.12)
         ax = self.ax = figure.add_subplot()
-        ref = self._reference.points
-        ax.plot(ref["rudder_deg"], -ref["r_deg_s"], color="k", ls=":", lw=1.5, label="default ship")
+        ax.plot(*self._port_axes(self._reference)[:2], color="k", ls=":", lw=1.5, label="default ship")
         self.kept_curve = KeptLines(ax, 1)
         self.loop_span = ax.add_patch(Rectangle((0.0, 0.0), 0.0, 1.0, transform=ax.get_xaxis_transform(),
                                                 color="C1", alpha=0.15, lw=0, label="loop: two stable turns"))
@@ -104,13 +103,15 @@ class StabilityExplorer(Explorer):
         self.fold_marks, = ax.plot([], [], "o", color="C3", ms=7, label="folds")
         self.height_arrow = ax.annotate("", xy=(0, 0), xytext=(0, 0),
                                         arrowprops=dict(arrowstyle="<->", lw=1.5, color="C2"))
-        self.height_text = ax.text(0, 0, "", color="C2", ha="left", va="center")
+        self.height_text = ax.text(0, 0, "", color="C2", ha="left", va="center",   # readable over a branch
+                                   bbox=dict(facecolor="white", edgecolor="none", alpha=0.75, pad=1.0))
         ax.axhline(0, color="k", lw=0.6)
         ax.axvline(0, color="k", lw=0.6)
         ax.set(xlabel=PORT_LABEL_RUDDER, ylabel=PORT_LABEL_YAW, xlim=(-self.rudder_lim_deg, self.rudder_lim_deg),
                ylim=(-self.yaw_lim_deg_s, self.yaw_lim_deg_s))
         ax.grid(True, alpha=0.3)
-        legend_above(figure, 3, 0.84)
+        ax.set_title("steady turns at " + f"{self.speed_kn:g} kn")
+        self.legend(3, 0.78, follow=self.kept_curve.lines)
         self.animate(*self.kept_curve.lines, self.loop_span, self.stable_line, self.unstable_line,
                      self.fold_marks, self.height_arrow, self.height_text)
         self.scaled_axes = []   # fixed limits
@@ -124,11 +125,23 @@ class StabilityExplorer(Explorer):
         ship = self.variant(Nr_scale, Nv_scale, single_screw)
         return steady_turn_curve(ship, speed_kn=self.speed_kn), stability_index(ship)
 
-    @staticmethod
-    def _port_axes(curve):
-        """Return (rudder to port, yaw rate to port, stable) of the curve's points."""
-        p = curve.points
-        return p["rudder_deg"].to_numpy(), -p["r_deg_s"].to_numpy(), p["stable"].to_numpy(dtype=bool)
+    def _port_axes(self, curve):
+        """Return (rudder to port, yaw rate to port, stable) of the curve's points within the rudder axis
+        (the curve's solver steps may pass the axis's end)."""
+        p, lim = curve.points, self.rudder_lim_deg
+        x, y, stable = p["rudder_deg"].to_numpy(), -p["r_deg_s"].to_numpy(), p["stable"].to_numpy(dtype=bool)
+        inside = np.abs(x) <= lim
+        # Where the curve leaves the axis, it ends on the axis's edge (interpolated), not one step short.
+        cut = np.flatnonzero(inside[:-1] != inside[1:])
+        if len(cut) == 0:
+            return x[inside], y[inside], stable[inside]
+        keep = np.flatnonzero(inside)
+        edge_x = np.copysign(lim, np.where(inside[cut], x[cut + 1], x[cut]))
+        edge_y = y[cut] + (y[cut + 1] - y[cut]) * (edge_x - x[cut]) / (x[cut + 1] - x[cut])
+        edge_stable = np.where(inside[cut], stable[cut], stable[cut + 1])
+        order = np.argsort(np.concatenate([keep, cut + 0.5]), kind="stable")
+        return (np.concatenate([x[keep], edge_x])[order], np.concatenate([y[keep], edge_y])[order],
+                np.concatenate([stable[keep], edge_stable])[order])
 
     def kept_lines(self, result):
         x, y, _ = self._port_axes(result[0])

@@ -8,7 +8,7 @@ from .. import criteria
 from ..maneuvers import circle_test, zigzag_test
 from ..units import DEFAULT_RUDDER_RATE_DEG_S, MAX_RUDDER_DEG, knots_to_m_s
 from . import controls as ui
-from .explorer_base import IMO_COLOR, Explorer, KeptLines, imo_turning_box, legend_above, track_axes
+from .explorer_base import IMO_COLOR, Explorer, KeptLines, imo_turning_box, track_axes
 
 # An "overshoot" larger than this is a swing the rudder did not check: outside what a zig-zag measures.
 MEANINGFUL_OVERSHOOT_DEG = 90.0
@@ -36,6 +36,7 @@ class CircleExplorer(Explorer):
         figure.subplots_adjust(left=0.17, right=0.97, bottom=0.11)
         ax = self.ax = figure.add_subplot()
         track_axes(ax)
+        ax.set_title("track from the approach to the end of the run")
         self.kept_track = KeptLines(ax, 1)
         self.imo_box, = ax.plot([], [], ls="--", color=IMO_COLOR, lw=1.5, label="IMO limits")
         self.track_line, = ax.plot([], [], color="C0", lw=2.0)
@@ -46,14 +47,28 @@ class CircleExplorer(Explorer):
         self.advance_arrow = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrow, color="C2"))
         self.transfer_arrow = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrow, color="C1"))
         self.diameter_arrow = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrow, color="C3"))
-        self.advance_text = ax.text(0, 0, "", color="C2", va="center")
-        self.transfer_text = ax.text(0, 0, "", color="C1", ha="center", va="bottom")
-        self.diameter_text = ax.text(0, 0, "", color="C3", ha="center", va="top")
-        legend_above(figure, 3, 0.86)
+        # A long run laps over the labels: a light box keeps them readable where the track crosses.
+        box = dict(facecolor="white", edgecolor="none", alpha=0.75, pad=1.0)
+        self.advance_text = ax.text(0, 0, "", color="C2", va="center", bbox=box)
+        self.transfer_text = ax.text(0, 0, "", color="C1", ha="center", va="bottom", bbox=box)
+        # Inside the loop, over its arrow: below it the track comes back across.
+        self.diameter_text = ax.text(0, 0, "", color="C3", ha="center", va="bottom", bbox=box)
+        self.legend(3, 0.82, follow=self.kept_track.lines)
         self.animate(*self.kept_track.lines, self.imo_box, self.track_line, self.execute_mark, self.mark_90,
                      self.mark_180, self.advance_arrow, self.transfer_arrow, self.diameter_arrow,
                      self.advance_text, self.transfer_text, self.diameter_text)
         self.scaled_axes = [ax]
+
+    def autoscale(self, ax):
+        (x0, y0), (x1, y1) = ax.dataLim.get_points()
+        ax.update_datalim([(x0, y1 + 0.08 * (y1 - y0))])   # room above the circle for the transfer label
+        super().autoscale(ax)
+
+    def _limits_hold(self, ax):
+        if not super()._limits_hold(ax):
+            return False
+        (_, y0), (_, y1) = ax.dataLim.get_points()
+        return y1 + 0.05 * (y1 - y0) <= ax.get_ylim()[1]   # the transfer label still has room
 
     def caption_for(self, values):
         return f"{values['rudder_deg']:g}° to {values['side']} at {values['speed_kn']:g} kn"
@@ -98,8 +113,8 @@ class CircleExplorer(Explorer):
         self.advance_text.set_ha("left" if side < 0 else "right")
         self.transfer_text.set_position(tuple((foot90 + p90) / 2 + 0.12 * L * along))
         self.transfer_text.set_text(f"transfer {m['transfer_m']:.0f} m")
-        self.diameter_text.set_position(tuple((start + foot180) / 2 - 0.15 * L * along))
-        self.diameter_text.set_text(f"tactical diameter {m['tactical_diameter_m']:.0f} m")
+        self.diameter_text.set_position(tuple((start + foot180) / 2 + 0.1 * L * along))
+        self.diameter_text.set_text(f"tactical diameter\n{m['tactical_diameter_m']:.0f} m")
         self.imo_box.set_data(*imo_turning_box(execute, L, result.turn_side))
         judged = values["rudder_deg"] == MAX_RUDDER_DEG
         self.imo_box.set_visible(judged)
@@ -158,12 +173,13 @@ class ZigzagExplorer(Explorer):
         ax.add_collection(self.spans)
         self.span_texts = [ax.annotate("", (0, 0), xytext=(0, 0), textcoords="offset points", color="C3",
                                        ha="center") for _ in range(self.max_reversals)]
-        self.imo_lines = [ax.axhline(0.0, color=IMO_COLOR, lw=1.5, ls="--", label="IMO limits" if k == 0 else None)
+        # Each limit is drawn over the swing it judges only: the later extremes have none.
+        self.imo_lines = [ax.plot([], [], color=IMO_COLOR, lw=1.5, ls="--", label="IMO limits" if k == 0 else None)[0]
                           for k in range(2)]
         ax.axhline(0.0, color="k", lw=0.8)
-        ax.set(xlabel="time t [s]", ylabel="angle to port [deg]")
+        ax.set(xlabel="time t [s]", ylabel="angle to port [deg]", title="heading and rudder")
         ax.grid(True, alpha=0.3)
-        legend_above(figure, 3, 0.84)
+        self.legend(3, 0.80, follow=self.kept_heading.lines)
         self.animate(*self.kept_heading.lines, *self.check_lines, *self.imo_lines, self.heading_line,
                      self.rudder_line, self.spans, *self.span_texts)
         self.scaled_axes = [ax]
@@ -173,10 +189,20 @@ class ZigzagExplorer(Explorer):
                 f"{values['first_rudder']} first")
 
     def autoscale(self, ax):
+        (x0, y0), (x1, y1) = ax.dataLim.get_points()
+        ax.update_datalim([(x1 + 0.05 * (x1 - x0), y0)])   # room for the label of an extreme at the end
         ax.autoscale_view(scaley=False)
         low, high = ax.dataLim.intervaly  # includes the visible IMO lines
-        reach = 1.15 * max(abs(low), abs(high))  # room for the overshoot labels
+        reach = 1.25 * max(abs(low), abs(high))  # room for the overshoot labels
         ax.set_ylim(-reach, reach)
+
+    def _limits_hold(self, ax):
+        if not super()._limits_hold(ax):
+            return False
+        low, high = ax.dataLim.intervaly
+        (x0, x1), (_, reach) = ax.dataLim.intervalx, ax.get_ylim()
+        # the overshoot labels still have room above and below, and beside the last extreme
+        return 1.15 * max(abs(low), abs(high)) <= reach and x1 + 0.03 * (x1 - x0) <= ax.get_xlim()[1]
 
     def run(self, rudder_deg, heading_deg, speed_kn, rate_deg_s, instant, reversals, first_rudder):
         return zigzag_test(self.ship, speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=heading_deg,
@@ -202,22 +228,6 @@ class ZigzagExplorer(Explorer):
         check = values["heading_deg"]
         for line, level in zip(self.check_lines, (check, -check)):
             line.set_ydata([level, level])
-        psi0 = result.marks["execute"].heading_deg
-        segments = []
-        for k, text in enumerate(self.span_texts, start=1):
-            mark = result.marks.get(f"extreme_{k}")
-            if mark is None:
-                text.set_visible(False)
-                continue
-            extreme = -(mark.heading_deg - psi0)
-            level = math.copysign(check, extreme)
-            segments.append([(mark.t_s, level), (mark.t_s, extreme)])
-            text.xy = (mark.t_s, extreme)  # the label sits just beyond the extreme, off the curve
-            text.xyann = (0, 6 if extreme > 0 else -6)
-            text.set_va("bottom" if extreme > 0 else "top")
-            text.set_text(f"{m['overshoots_deg'][k - 1]:.1f}°")
-            text.set_visible(True)
-        self.spans.set_segments(segments)
         # The IMO limits: levels that the heading extremes must stay within (10/10 and 20/20 only).
         sign = 1.0 if values["first_rudder"] == "port" else -1.0
         standard = values["rudder_deg"] == values["heading_deg"] and values["rudder_deg"] in (10, 20)
@@ -228,10 +238,38 @@ class ZigzagExplorer(Explorer):
                       -sign * (check + criteria.second_overshoot_limit_deg(lv))]
         elif standard:
             limits = [sign * (check + 25.0)]
+        # Overshoot k is the swing between rudder reversals k and k + 1: its limit is drawn there.
+        end_s = t[-1]
         for k, line in enumerate(self.imo_lines):
             line.set_visible(k < len(limits))
             if k < len(limits):
-                line.set_ydata([limits[k], limits[k]])
+                window = [result.marks[f"reversal_{k + j}"].t_s if f"reversal_{k + j}" in result.marks else end_s
+                          for j in (1, 2)]
+                line.set_data(window, [limits[k], limits[k]])
+        psi0 = result.marks["execute"].heading_deg
+        y0, y1 = self.ax.get_ylim()
+        label_deg = (1.3 * self.figure.dpi * self.rc["font.size"] / 72 + 6) * abs(y1 - y0) / self.ax.bbox.height
+        segments = []
+        for k, text in enumerate(self.span_texts, start=1):
+            mark = result.marks.get(f"extreme_{k}")
+            if mark is None:
+                text.set_visible(False)
+                continue
+            extreme = -(mark.heading_deg - psi0)
+            level = math.copysign(check, extreme)
+            segments.append([(mark.t_s, level), (mark.t_s, extreme)])
+            # The label sits just beyond the extreme, off the curve - or beyond the limit line the
+            # extreme stays within, where the line leaves no room for it below.
+            anchor = extreme
+            if (k <= len(limits) and limits[k - 1] * extreme > 0
+                    and 0 < abs(limits[k - 1]) - abs(extreme) < label_deg):
+                anchor = limits[k - 1]
+            text.xy = (mark.t_s, anchor)
+            text.xyann = (0, 6 if extreme > 0 else -6)
+            text.set_va("bottom" if extreme > 0 else "top")
+            text.set_text(f"{m['overshoots_deg'][k - 1]:.1f}°")
+            text.set_visible(True)
+        self.spans.set_segments(segments)
         rows = [(f"overshoot {k} [deg]", ui.number(x, 1)) for k, x in enumerate(m["overshoots_deg"], 1)]
         rows += [("initial turning time [s]", ui.number(m["initial_turning_time_s"])),
                  ("period [s]", "—" if math.isnan(m["period_s"]) else ui.number(m["period_s"])),

@@ -8,7 +8,7 @@ from .. import variants
 from ..maneuvers import circle_test
 from ..ship import DERIVATIVE_GROUPS, modified, ship_or_default
 from . import controls as ui
-from .explorer_base import IMO_COLOR, Explorer, KeptLines, imo_turning_box, legend_above, track_axes
+from .explorer_base import IMO_COLOR, Explorer, KeptLines, imo_turning_box, track_axes
 
 # Plain names for the comparison metrics of maneuverlib.variants (the table and the bars).
 VARIANT_METRIC_NAMES = {"advance_L": "advance / L", "tactical_diameter_L": "tactical diameter / L",
@@ -58,6 +58,8 @@ class VariantExplorer(Explorer):
         figure.subplots_adjust(left=0.14, right=0.94, bottom=0.15, wspace=0.3)
         self.ax_track, self.ax_bars = figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.15, 1]})
         track_axes(self.ax_track)
+        self.ax_track.set_title("35° circle")
+        self.ax_bars.set_title("trial metrics")
         # A narrow panel beside the bars: three east labels; the bars' scale runs to ±10000 %.
         self.ax_track.xaxis.set_major_locator(MaxNLocator(nbins=3, steps=[1, 2, 2.5, 5, 10]))
         s = self._default_circle.series
@@ -67,7 +69,7 @@ class VariantExplorer(Explorer):
         self.imo_box, = self.ax_track.plot(*imo_turning_box(self._default_circle.marks["execute"], self.ship.L_m,
                                                              "port"), ls="--", color=IMO_COLOR, lw=1.5,
                                            label="IMO limits")
-        legend_above(figure, 4, 0.88)
+        self.legend(4, 0.8, follow=self.kept_track.lines)
         names = [VARIANT_METRIC_NAMES[k].replace(" [deg]", "").replace(" / L", "") for k in self._default]
         y = np.arange(len(names))[::-1] * 1.6
         self.bars = self.ax_bars.barh(y, np.zeros(len(names)), height=0.6, color="C0")
@@ -77,11 +79,15 @@ class VariantExplorer(Explorer):
                               va="bottom", ha="left")
         self.ax_bars.set_yticks([])
         self.ax_bars.set_ylim(y[-1] - 0.6, y[0] + 1.3)
-        self.ax_bars.axvline(0, color="k", lw=0.8)
+        # The zero line runs through the bars' rows only: the names above them stay clear of it.
+        self.ax_bars.vlines(np.zeros(len(y)), y - 0.4, y + 0.36, color="k", lw=0.8)
+        # Each change in numbers, on the other side of zero from its bar (the side that is free).
+        self.bar_texts = [self.ax_bars.annotate("", (0.0, level), xytext=(0, 0), textcoords="offset points",
+                                                va="center") for level in y]
         self.ax_bars.set(xlabel="change from default [%]")
         self.ax_bars.xaxis.set_major_locator(MaxNLocator(nbins=2, symmetric=True))
         self.ax_bars.grid(True, axis="x", alpha=0.3)
-        self.animate(*self.kept_track.lines, self.track_line, *self.bars)
+        self.animate(*self.kept_track.lines, self.track_line, *self.bars, *self.bar_texts)
         self.scaled_axes = [self.ax_track, self.ax_bars]
         self._bar_reach = 5.0
 
@@ -116,9 +122,12 @@ class VariantExplorer(Explorer):
         s = circle.series
         self.track_line.set_data(s["y0_m"].to_numpy(), s["x0_m"].to_numpy())
         change = [100 * (metrics[k] / self._default[k] - 1) for k in self._default]
-        for bar, x in zip(self.bars, change):
+        for bar, text, x in zip(self.bars, self.bar_texts, change):
             bar.set_width(x)
             bar.set_color("C0" if x <= 0 else "C3")
+            text.set_text(f"{'+' if x >= 0 else ''}{ui.number(x, 0)} %")
+            text.xyann = (-5, 0) if x >= 0 else (5, 0)
+            text.set_ha("right" if x >= 0 else "left")
         # The bars' scale moves in steps (5, 10, 20, 50 ... %) and shrinks only when the bars would
         # look tiny on it, so that most updates keep the background.
         largest = 1.1 * max(abs(x) for x in change)
@@ -130,4 +139,11 @@ class VariantExplorer(Explorer):
         rows = [(VARIANT_METRIC_NAMES[k], f"{ui.number(metrics[k], decimals[k])} "
                  f"<span style='color:#777'>({ui.number(self._default[k], decimals[k])}, "
                  f"{'+' if x >= 0 else ''}{ui.number(x, 0)} %)</span>") for k, x in zip(self._default, change)]
-        return rows, "", ui.note_html("variant (default, change %)")
+        names = [VARIANT_METRIC_NAMES[k].replace(" [deg]", "").replace(" / L", "") for k in self._default]
+        k = int(np.argmax(np.abs(change)))
+        if round(change[k]) == 0:
+            verdict = ui.verdict_html("no metric changes by 1 % or more from the default ship")
+        else:
+            verdict = ui.verdict_html(f"largest change: {names[k]} {'+' if change[k] > 0 else ''}"
+                                      f"{ui.number(change[k], 0)} %")
+        return rows, verdict, ui.note_html("variant (default, change %)")
