@@ -2,11 +2,11 @@
 errors replace the plot, the plot keeps its size, and reset / keep / presets do what they say."""
 import math
 
+import figure_audit
 import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-import figure_audit
 from helpers import png_size
 from matplotlib.lines import Line2D
 from matplotlib.text import Text
@@ -303,8 +303,9 @@ def _collisions(explorer):
         frame = ax.get_window_extent(renderer)
         for text in ax.texts:
             box = text.get_window_extent(renderer)
-            if text.get_visible() and text.get_text().strip() and not (
-                    frame.x0 - 1 <= box.x0 and box.x1 <= frame.x1 + 1 and frame.y0 - 1 <= box.y0 and box.y1 <= frame.y1 + 1):
+            inside = (frame.x0 - 1 <= box.x0 and box.x1 <= frame.x1 + 1
+                      and frame.y0 - 1 <= box.y0 and box.y1 <= frame.y1 + 1)
+            if text.get_visible() and text.get_text().strip() and not inside:
                 found.append(f"label {text.get_text()!r} reaches outside its axes")
     figure_box = explorer.figure.bbox
     for text in explorer.figure.findobj(Text):
