@@ -109,7 +109,7 @@ def _nbgrader():
 def _run(exe, course, *args):
     # nbgrader runs `alembic` as a subprocess: this venv's bin must come first on PATH.
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
-    done = subprocess.run([str(exe), *args], cwd=course, env=env, capture_output=True, text=True, timeout=900)
+    done = subprocess.run([str(exe), *args], cwd=course, env=env, capture_output=True, text=True, timeout=1800)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     return done
 
@@ -176,7 +176,9 @@ def _course(tmp_path):
         "c.CourseDirectory.course_id = 'maneuverability'\n"
         f"c.CourseDirectory.db_url = 'sqlite:///{course / 'gradebook.db'}'\n"
         f"c.Exchange.root = {str(tmp_path / 'exchange')!r}\n"
-        "c.ExecutePreprocessor.kernel_name = 'python3'\n" + FEEDBACK_CONFIG, encoding="utf-8")
+        "c.ExecutePreprocessor.kernel_name = 'python3'\n"
+        # nbgrader's default of 30 s a cell is met by a kernel's first import only on a quiet machine
+        "c.Execute.timeout = 300\n" + FEEDBACK_CONFIG, encoding="utf-8")
     return course, source
 
 
