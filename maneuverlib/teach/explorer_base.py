@@ -19,10 +19,11 @@ larger type everywhere (no text under 16 px), for a class on a projector.
 """
 import asyncio
 import html
-import io
 import itertools
 import math
+import struct
 import time
+import zlib
 
 import ipywidgets as widgets
 import matplotlib
@@ -31,13 +32,14 @@ from IPython.display import display
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
-from PIL import Image
 
 from ..ship import ship_or_default
 from . import controls as ui
 
 EXPECTED_ERRORS = (ValueError, RuntimeError)  # ModelValidityError is a ValueError
-COALESCE_S = 0.01  # wait this long after a change, so that changes queued behind it merge into one run
+COALESCE_S = 0.01  # after a change that queued behind an update, wait this long: the others queued merge
+DRAG_S = 0.3       # an update that starts within this time of the last one's end is part of a drag
+HEADROOM = 0.4     # during a drag, limits that must grow get this much of the span beyond the data
 KEPT_COLOR = "0.6"  # the kept run, in grey
 IMO_COLOR = "#c62828"
 _SCOPES = itertools.count(1)
@@ -95,7 +97,7 @@ class Explorer:
         self.projector.observe(lambda change: self.set_present(change["new"]), names="value")
         self.result, self.kept, self.kept_rows, self._rows = None, None, None, None
         self.last_update_s = float("nan")
-        self._holding, self._scheduled = False, False
+        self._holding, self._scheduled, self._dragging, self._last_end = False, False, False, -math.inf
         for control in self.controls.values():
             control.observe(self._on_change, names="value")
         buttons = widgets.HBox([self.reset_button, self.keep_button, self.clear_button, *self.extra_buttons(),
@@ -154,7 +156,9 @@ class Explorer:
 
     def autoscale(self, ax):
         """Set ax's limits to fit its data (subclasses may make them symmetric)."""
+        before = ax.get_xlim(), ax.get_ylim()
         ax.autoscale_view()
+        self.headroom(ax, before)
 
     # --- the machinery -------------------------------------------------------------------------
     def values(self):
@@ -239,7 +243,14 @@ class Explorer:
             return
         if not self._scheduled:  # one update at a time; it reads the newest values when it runs
             self._scheduled = True
-            loop.call_later(COALESCE_S, self._scheduled_update)
+            # A change that waited while the last update ran (a drag) may have others queued behind
+            # it: read them first. Any other change (a key press) runs at the loop's next turn.
+            queued = time.perf_counter() - self._last_end < COALESCE_S
+            loop.call_later(COALESCE_S if queued else 0.0, self._scheduled_update)
+
+    def _in_drag(self):
+        """Return True if the last update ended less than DRAG_S ago (the controls are moving)."""
+        return time.perf_counter() - self._last_end < DRAG_S
 
     def _scheduled_update(self):
         self._scheduled = False
@@ -248,6 +259,7 @@ class Explorer:
     def update(self):
         """Rerun the trial for the current settings and redraw; return the time taken (s)."""
         start = time.perf_counter()
+        self._dragging = self._in_drag()
         values = self.values()
         try:
             result = self.run(**values)
@@ -272,20 +284,37 @@ class Explorer:
             self.placeholder.layout.display = "none"
         self.last_update_s = time.perf_counter() - start
         self.status.value = f"updated in {1e3 * self.last_update_s:.0f} ms"
+        self._last_end = time.perf_counter()
         return self.last_update_s
 
     def _limits_hold(self, ax):
-        """Return True if the current limits of ax still frame its data well (no new background)."""
+        """Return True if the current limits of ax still frame its data well (no new background).
+
+        During a drag the limits hold as long as the data are inside them: a full redraw (every
+        tick label drawn again) costs several updates' time, and the drag's frames must keep coming.
+        """
         ax.relim(visible_only=True)
         bx0, by0, bx1, by1 = ax.dataLim.extents
         if not all(math.isfinite(v) for v in (bx0, by0, bx1, by1)):
             return True
         (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
         inside = x0 <= bx0 and bx1 <= x1 and y0 <= by0 and by1 <= y1
+        if self._dragging:
+            return inside
         fill_x, fill_y = (bx1 - bx0) / (x1 - x0), (by1 - by0) / (y1 - y0)
         if ax.get_aspect() == 1.0:  # equal aspect: one direction fills, the other follows the shape
             return inside and max(fill_x, fill_y) >= 0.6
         return inside and min(fill_x, fill_y) >= 0.5
+
+    def headroom(self, ax, before):
+        """During a drag, widen ax's new limits by HEADROOM of their span on each side where they
+        grew past the limits before (xlim, ylim), so that the next frames of the drag fit in them."""
+        if not self._dragging:
+            return
+        for (low0, high0), (low, high), set_lim in ((before[0], ax.get_xlim(), ax.set_xlim),
+                                                    (before[1], ax.get_ylim(), ax.set_ylim)):
+            pad = HEADROOM * (high - low)
+            set_lim(low - pad if low < low0 else low, high + pad if high > high0 else high)
 
     def _render(self):
         """Return the figure as PNG bytes.
@@ -306,11 +335,7 @@ class Explorer:
             if artist.get_visible():
                 artist.axes.draw_artist(artist)
         width, height = self.canvas.get_width_height()
-        out = io.BytesIO()
-        # RGBA straight from the canvas's buffer (no copy); zlib's fastest level: the PNG is local.
-        Image.frombuffer("RGBA", (width, height), self.canvas.buffer_rgba(), "raw", "RGBA", 0, 1).save(
-            out, format="png", compress_level=1)
-        return out.getvalue()
+        return png_rgb(self.canvas.buffer_rgba(), width, height)
 
     def animate(self, *artists):
         """Mark artists as the moving part of the plot: drawn on every update over the background."""
@@ -320,6 +345,24 @@ class Explorer:
 
     def _ipython_display_(self):
         display(self.widget)
+
+
+def _png_chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+
+def png_rgb(rgba, width, height):
+    """Return PNG bytes of an opaque RGBA buffer (a canvas's), as RGB.
+
+    Every row unfiltered and zlib's fastest level: a plot is mostly flat colour, so the file is about
+    as small as with PNG's adaptive row filters (Pillow's), and it is made in a third of the time.
+    """
+    rows = np.empty((height, 1 + 3 * width), dtype=np.uint8)
+    rows[:, 0] = 0   # filter type 0 (none) for every row
+    rows[:, 1:] = np.asarray(rgba).reshape(height, width, 4)[:, :, :3].reshape(height, 3 * width)
+    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8-bit RGB, deflate, no interlace
+    return (b"\x89PNG\r\n\x1a\n" + _png_chunk(b"IHDR", header) + _png_chunk(b"IDAT", zlib.compress(rows, 1))
+            + _png_chunk(b"IEND", b""))
 
 
 def track_axes(ax):

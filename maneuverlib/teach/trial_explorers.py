@@ -173,10 +173,12 @@ class ZigzagExplorer(Explorer):
                 f"{values['first_rudder']} first")
 
     def autoscale(self, ax):
+        before = ax.get_xlim(), ax.get_ylim()
         ax.autoscale_view(scaley=False)
         low, high = ax.dataLim.intervaly  # includes the visible IMO lines
         reach = 1.15 * max(abs(low), abs(high))  # room for the overshoot labels
         ax.set_ylim(-reach, reach)
+        self.headroom(ax, before)
 
     def run(self, rudder_deg, heading_deg, speed_kn, rate_deg_s, instant, reversals, first_rudder):
         return zigzag_test(self.ship, speed_kn=speed_kn, rudder_deg=rudder_deg, heading_deg=heading_deg,
