@@ -6,6 +6,11 @@ With a second process keeping one core busy (a Python busy loop, started by the 
 bars: median <= 120 ms, 95th percentile <= 250 ms, the first press no slower than the 95th
 percentile of the rest, >= 8 frames during the drag and its last frame within 300 ms of the release.
 
+A press is timed in the page, from the key event's time stamp to the ``load`` event of the plot it
+brought (the new PNG decoded, ready to paint). The test's own round trip (Playwright sends the key
+to Chromium and polls the page for the new plot) adds 25-70 ms on a loaded machine that no class
+sees; it is recorded beside (``harness_*``), not held to the bars.
+
 The figures, with the load average at each measurement, go to artifacts/browser_latency.json and
 .txt, which `make bench` prints. The bars are asserted wherever the load beside this test leaves a
 core free; where the machine is loaded beyond that (CI's 2 cores run the suite's other worker
@@ -36,6 +41,21 @@ KEYS = {"RunExplorer": ("ArrowRight", "ArrowLeft"), "VariantExplorer": ("ArrowRi
         "StabilityExplorer": ("ArrowRight", "ArrowLeft")}
 TABS = ["04 fixed rudder", "05 derivatives", "06 turning circle", "07 zig-zag", "08 course stability"]
 
+# Page-side clock of the presses: the key events' time stamps and the time each plot src finished loading.
+PRESSES_JS = """(el) => {
+    window.__presses = {keys: [], loads: []};
+    const img = el.querySelector('img.explorer-plot');
+    el.addEventListener('keydown', e => window.__presses.keys.push(e.timeStamp), true);
+    img.addEventListener('load', () => window.__presses.loads.push([performance.now(), img.src]));
+}"""
+# ms from the last key event to the load of the plot now shown, or null while it is not loaded yet.
+LOADED_JS = """([img, old]) => {
+    const p = window.__presses;
+    const load = img.src !== old && p.loads.find(l => l[1] === img.src);
+    if (!load) return null;
+    const key = p.keys.filter(k => k <= load[0]).pop();
+    return key === undefined ? null : load[0] - key;
+}"""
 FRAMES_JS = """(el) => {
     window.__frames = [];
     const img = el.querySelector('img.explorer-plot');
@@ -53,12 +73,30 @@ def percentile(values, q):
     return ordered[low] + (ordered[high] - ordered[low]) * (k - low)
 
 
+def timed_press(page, explorer, key):
+    """Press key on the explorer's main slider; return (ms in the page from the key event to the new
+    plot loaded, ms of the test's round trip from sending the key to seeing that plot)."""
+    plot = image(explorer)
+    old_src = plot.get_attribute("src")
+    explorer.locator(".widget-slider").first.locator(".noUi-handle").focus()
+    started = time.perf_counter()
+    page.keyboard.press(key)
+    latency = page.wait_for_function(LOADED_JS, arg=[plot.element_handle(), old_src], polling="raf", timeout=30_000)
+    harness_ms = 1e3 * (time.perf_counter() - started)
+    return latency.json_value(), harness_ms
+
+
 def measure_presses(page, explorer, keys):
-    """Return the latencies (ms) of ROUNDS x PRESSES key presses, the first one of the explorer first."""
+    """Return the latencies (page ms, harness ms) of ROUNDS x PRESSES key presses, the explorer's first one first."""
+    explorer.evaluate(PRESSES_JS)
+    # As a class's instructor does: the slider is clicked (focused; the Lab makes its cell the active one),
+    # then keys are pressed - not in the same millisecond.
+    explorer.locator(".widget-slider").first.locator(".noUi-handle").focus()
+    page.wait_for_timeout(300)
     times = []
     for _ in range(ROUNDS):
         for k in range(PRESSES):
-            times.append(1e3 * press(page, explorer, 0, keys[k % 2])[0])
+            times.append(timed_press(page, explorer, keys[k % 2]))
         page.wait_for_timeout(300)
     return times
 
@@ -90,12 +128,15 @@ def measure(page, explorer, name, where, keys):
     to_top(page, explorer)
     image(explorer).wait_for()
     load = os.getloadavg()[0]
-    times = measure_presses(page, explorer, keys)
+    pairs = measure_presses(page, explorer, keys)
+    times, harness = [p[0] for p in pairs], [p[1] for p in pairs]
     frames, after_ms, value = measure_drag(page, explorer)
     final_ms, text = press(page, explorer, 0, keys[0])   # still answering after the drag
     return {"explorer": name, "where": where, "load_average": round(load, 2), "presses": len(times),
             "median_ms": round(statistics.median(times), 1), "p95_ms": round(percentile(times, 95), 1),
             "max_ms": round(max(times), 1), "first_ms": round(times[0], 1),
+            "harness_median_ms": round(statistics.median(harness), 1),
+            "harness_p95_ms": round(percentile(harness, 95), 1), "harness_first_ms": round(harness[0], 1),
             "drag_frames": frames, "last_frame_after_release_ms": round(after_ms, 1),
             "kernel_last_update": explorer.locator(".explorer-status").inner_text(), "final_value": value,
             "metrics_after": text[:80], "after_drag_press_ms": round(1e3 * final_ms, 1)}
@@ -111,9 +152,10 @@ def record(figures, note):
     ARTIFACTS.mkdir(exist_ok=True)
     (ARTIFACTS / "browser_latency.json").write_text(json.dumps({"note": note, "figures": figures}, indent=1))
     lines = [note, f"{'where':<10} {'explorer':<18} {'load':>5} {'median':>7} {'p95':>6} {'max':>6} {'first':>6} "
-             f"{'frames':>6} {'after release':>13}"]
+             f"{'frames':>6} {'after release':>13}   harness: {'median':>6} {'p95':>5} {'first':>5}"]
     lines += [f"{f['where']:<10} {f['explorer']:<18} {f['load_average']:5.1f} {f['median_ms']:7.0f} {f['p95_ms']:6.0f} "
               f"{f['max_ms']:6.0f} {f['first_ms']:6.0f} {f['drag_frames']:6d} {f['last_frame_after_release_ms']:13.0f}"
+              f"            {f['harness_median_ms']:6.0f} {f['harness_p95_ms']:5.0f} {f['harness_first_ms']:5.0f}"
               for f in figures]
     (ARTIFACTS / "browser_latency.txt").write_text("\n".join(lines) + "\n")
     print("\n" + "\n".join(lines))
@@ -178,8 +220,10 @@ def test_key_press_and_drag_latency_under_load(lab, dashboard, browser):
         if not page.is_closed():
             page.close()
     cores = os.cpu_count()
-    note = (f"key press -> new plot ({ROUNDS}x{PRESSES} presses) and a 1 s drag, with one core kept busy by the test; "
-            f"load average before the test {quiet_load:.1f} on {cores} cores, during each measurement in the table")
+    note = (f"key press -> new plot loaded, ms in the page ({ROUNDS}x{PRESSES} presses), and a 1 s drag, with one core "
+            f"kept busy by the test; load average before the test {quiet_load:.1f} on {cores} cores, during each "
+            f"measurement in the table; harness: the test's round trip (Playwright to Chromium and back), not held "
+            f"to the bars")
     record(figures, note)
     missed = failures(figures)
     if quiet_load < cores - 1:

@@ -220,6 +220,34 @@ def test_reset_and_keep_this_run(cls):
     assert explorer.kept is None and "kept" not in explorer.metrics.value
 
 
+def test_the_plot_png_holds_the_canvas_pixels():
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    explorer = widgets.ZigzagExplorer()
+    rgba = np.asarray(explorer.canvas.buffer_rgba())
+    assert (rgba[:, :, 3] == 255).all()   # opaque: RGB loses nothing
+    decoded = np.asarray(Image.open(io.BytesIO(explorer.image.value)).convert("RGB"))
+    assert decoded.shape == (*explorer.size_px[::-1], 3) and (decoded == rgba[:, :, :3]).all()
+
+
+def test_a_drag_keeps_the_background_while_its_data_fit():
+    explorer = widgets.RunExplorer()
+    slider, redraws = explorer.controls["rudder_deg"], explorer.full_redraws
+    for value in (-8.0, -10.0, -12.0, -14.0, -16.0, -17.5):   # updates back to back: a drag
+        explorer._holding = True
+        slider.value = value
+        explorer._holding = False
+        explorer.update()
+        for ax in explorer.scaled_axes:   # nothing hidden: every frame's data inside the limits
+            (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+            bx0, by0, bx1, by1 = ax.dataLim.extents
+            assert x0 <= bx0 and bx1 <= x1 and y0 <= by0 and by1 <= y1
+    assert explorer.full_redraws - redraws <= 3
+
+
 def test_changes_inside_a_running_event_loop_are_merged_into_one_update():
     import asyncio
 

@@ -4,14 +4,16 @@ Each explorer is a small object with its controls, one persistent matplotlib Fig
 canvas, an image of it, a metrics area with the verdicts and ``update()``; ``.widget`` is what a
 notebook displays.
 
-Why it is fast enough to follow a drag (``make bench``): the axes and every line, marker and label
-are made once; an update moves them (``set_data``, ``set_position``) and renders the canvas to a PNG
-of fixed size, with no ``tight_layout`` and no tight bounding box; the static part is drawn again
-only when the limits must change. Sliders send values while they move (``continuous_update=True``);
-inside a kernel an update is run from the event loop a few milliseconds after a change, and changes
-that arrive while one runs are merged into the next, so a fast drag never queues work and the last
-value always wins. A new explorer warms up (one update at a neighbouring setting), so that the first
-press is as fast as the rest.
+Why it is fast enough to follow a drag (``make bench``; tests/test_browser_latency.py times it in a
+browser): the axes and every line, marker and label are made once; an update moves them
+(``set_data``, ``set_position``) and renders the canvas to a PNG of fixed size (:func:`png_rgb`),
+with no ``tight_layout`` and no tight bounding box; the static part (every tick label: a full draw
+costs several updates) is drawn again only when the limits must change, and during a drag only when
+the data leave them, which then grow with headroom. Sliders send values while they move
+(``continuous_update=True``); inside a kernel a change runs its update at the event loop's next
+turn, and changes that arrive while one runs are merged into the next (COALESCE_S), so a fast drag
+never queues work and the last value always wins. A new explorer warms up (one update at a
+neighbouring setting), so that the first press is as fast as the rest.
 
 An error (a setting the model cannot run) replaces the plot by a placeholder of the same size that
 says why. The *projector* toggle of every explorer (or ``present=True``) switches presentation mode:
@@ -314,7 +316,7 @@ class Explorer:
         for (low0, high0), (low, high), set_lim in ((before[0], ax.get_xlim(), ax.set_xlim),
                                                     (before[1], ax.get_ylim(), ax.set_ylim)):
             pad = HEADROOM * (high - low)
-            set_lim(low - pad if low < low0 else low, high + pad if high > high0 else high)
+            set_lim(low - pad if low < low0 else low, high + pad if high > high0 else high, auto=None)
 
     def _render(self):
         """Return the figure as PNG bytes.
