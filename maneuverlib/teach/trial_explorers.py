@@ -189,12 +189,14 @@ class ZigzagExplorer(Explorer):
                 f"{values['first_rudder']} first")
 
     def autoscale(self, ax):
+        before = ax.get_xlim(), ax.get_ylim()
         (x0, y0), (x1, y1) = ax.dataLim.get_points()
         ax.update_datalim([(x1 + 0.05 * (x1 - x0), y0)])   # room for the label of an extreme at the end
         ax.autoscale_view(scaley=False)
         low, high = ax.dataLim.intervaly  # includes the visible IMO lines
         reach = 1.25 * max(abs(low), abs(high))  # room for the overshoot labels
         ax.set_ylim(-reach, reach)
+        self.headroom(ax, before)
 
     def _limits_hold(self, ax):
         if not super()._limits_hold(ax):
