@@ -64,9 +64,20 @@ def test_the_curve_is_drawn_to_port_solid_where_stable_and_dashed_where_not():
     p = steady_turn_curve(SHIP).points
     stable = p["stable"].to_numpy(dtype=bool)
     x, y = explorer.stable_line.get_data()
-    assert np.array_equal(x, p["rudder_deg"].to_numpy())
-    assert np.array_equal(np.isnan(y), ~stable)
-    assert np.allclose(y[stable], -p["r_deg_s"].to_numpy()[stable])   # yaw rate to port: -r
+    # The curve within the rudder axis, and where it leaves the axis a point on its edge, interpolated.
+    lim = explorer.rudder_lim_deg
+    inside = np.abs(p["rudder_deg"].to_numpy()) <= lim
+    edge = np.abs(x) == lim
+    assert edge.sum() == np.count_nonzero(inside[1:] != inside[:-1]) >= 1   # the curve runs past an end
+    assert np.array_equal(x[~edge], p["rudder_deg"].to_numpy()[inside])
+    assert np.array_equal(np.isnan(y[~edge]), ~stable[inside])
+    assert np.allclose(y[~edge][stable[inside]], -p["r_deg_s"].to_numpy()[inside & stable])   # to port: -r
+    for k in np.flatnonzero(edge):   # between its neighbours on the curve
+        j = k - 1 if k else k + 1
+        curve_y = -p["r_deg_s"].to_numpy()
+        nearest = np.flatnonzero(p["rudder_deg"].to_numpy() == x[j])[0]
+        outside = nearest + (1 if k > j else -1)
+        assert min(curve_y[nearest], curve_y[outside]) <= y[k] <= max(curve_y[nearest], curve_y[outside])
     _, dashed = explorer.unstable_line.get_data()
     assert (~np.isnan(dashed)).sum() == (~stable).sum() + 2   # one point into each stable branch: no gap
     folds = steady_turn_curve(SHIP).folds
@@ -87,7 +98,9 @@ def test_reset_keep_and_clear_kept():
     kept = steady_turn_curve(modified(SHIP, scale={"Nr": 1.5, "Nv": 0.8, "single_screw": 0.0}))
     grey = explorer.kept_curve.lines[0]
     assert grey.get_visible() and grey.get_color() == KEPT_COLOR
-    assert np.allclose(grey.get_ydata(), -kept.points["r_deg_s"].to_numpy())
+    shown = np.abs(grey.get_xdata()) < explorer.rudder_lim_deg   # the curve within the axis, edges aside
+    within = np.abs(kept.points["rudder_deg"].to_numpy()) < explorer.rudder_lim_deg
+    assert np.allclose(grey.get_ydata()[shown], -kept.points["r_deg_s"].to_numpy()[within])
     explorer.reset()
     assert explorer.values() == {"Nr_scale": 1.0, "Nv_scale": 1.0, "single_screw": True}
     value = explorer.metrics.value

@@ -18,7 +18,6 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 from scipy.ndimage import median_filter
-from scipy.signal import savgol_filter
 
 from .. import validate
 from ..datafiles import MAX_RECORD_BYTES, FilePath, read_text
@@ -128,6 +127,7 @@ def _odd(n):
 def _smooth(values, window, polyorder=3):
     """Return values smoothed by a Savitzky-Golay filter of window samples (odd); long windows are
     applied to a block-averaged copy and interpolated back, which keeps the cost linear in N."""
+    from scipy.signal import savgol_filter  # here, not at the top: scipy.signal costs ~2 s per kernel
     n = len(values)
     window = min(window, n - 1 if n % 2 == 0 else n)
     if window <= polyorder + 1:

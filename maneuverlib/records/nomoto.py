@@ -6,7 +6,6 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 from scipy.optimize import least_squares
-from scipy.signal import lfilter
 
 from .. import validate
 from .cleaning import Record, RecordError
@@ -50,6 +49,7 @@ def _nomoto_response(t, delta_rad, gain, inv_t, r0, psi0_deg):
         c = (1.0 - phi) / x
     else:
         phi, c = 1.0 - x / 2, 0.5 - x / 6
+    from scipy.signal import lfilter  # here, not at the top: scipy.signal costs ~2 s per kernel
     r = lfilter([0.0, gain * dt * phi], [1.0, -a], np.append(u, 0.0), zi=[r0])[0]
     step = dt * (phi * r[:-1] + gain * dt * c * u)  # exact heading change over each interval
     return psi0_deg + np.degrees(np.concatenate([[0.0], np.cumsum(step)]))
