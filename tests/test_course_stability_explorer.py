@@ -137,14 +137,13 @@ def test_presentation_mode_uses_larger_type_and_keeps_the_plot_size():
     assert "present" in explorer.widget._dom_classes and explorer.projector.value
 
 
-def test_an_update_takes_well_under_half_a_second_and_keeps_the_background():
+def test_an_update_keeps_the_background():
+    # How long an update takes is measured by `make bench` and the browser latency test, not here.
     explorer = StabilityExplorer(SHIP)
     redraws = explorer.full_redraws
-    times = []
     for value in (1.1, 1.2, 1.1, 1.2, 1.1, 0.5, 4.0):
         explorer.controls["Nr_scale"].value = value
-        times.append(explorer.last_update_s)
-    assert sorted(times)[3] < 0.5   # the median; a loaded machine may slow one update
+        assert explorer.result is not None
     assert explorer.full_redraws == redraws   # fixed axes: only the moving artists are drawn
 
 
