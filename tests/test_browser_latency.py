@@ -11,13 +11,15 @@ brought (the new PNG decoded, ready to paint). The test's own round trip (Playwr
 to Chromium and polls the page for the new plot) adds 25-70 ms on a loaded machine that no class
 sees; it is recorded beside (``harness_*``), not held to the bars.
 
-The figures, with the load average at each measurement, go to artifacts/browser_latency.json and
-.txt, which `make bench` prints. The bars are asserted wherever the load beside this test leaves a
-core free; where the machine is loaded beyond that (CI's 2 cores run the suite's other worker
-beside this test and the busy process) they are reported, not asserted: the figures are a
-measurement for the benchmark, not a timed unit test.
+The figures, with the load average at each measurement and the bars each explorer misses, go to
+artifacts/browser_latency.json and .txt, which `make bench` prints. The bars are reported, not
+asserted: how fast a press is answered depends on everything else the machine runs (CI's 2 cores
+run the suite's other worker beside this test and the busy process), and a suite that passes or
+fails with the load would be a timed unit test. What is asserted is that every explorer answered
+every press with a new plot, drew frames during the drag and still answers after it.
 """
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -147,16 +149,18 @@ def busy_core():
     return subprocess.Popen([sys.executable, "-c", "while True: pass"])
 
 
-def record(figures, note):
-    """Write the figures to artifacts/ (JSON for `make bench`, a text table) and print them."""
+def record(figures, note, missed):
+    """Write the figures and the bars missed to artifacts/ (JSON for `make bench`, a text table); print them."""
     ARTIFACTS.mkdir(exist_ok=True)
-    (ARTIFACTS / "browser_latency.json").write_text(json.dumps({"note": note, "figures": figures}, indent=1))
+    (ARTIFACTS / "browser_latency.json").write_text(json.dumps({"note": note, "figures": figures, "missed": missed},
+                                                               indent=1))
     lines = [note, f"{'where':<10} {'explorer':<18} {'load':>5} {'median':>7} {'p95':>6} {'max':>6} {'first':>6} "
              f"{'frames':>6} {'after release':>13}   harness: {'median':>6} {'p95':>5} {'first':>5}"]
     lines += [f"{f['where']:<10} {f['explorer']:<18} {f['load_average']:5.1f} {f['median_ms']:7.0f} {f['p95_ms']:6.0f} "
               f"{f['max_ms']:6.0f} {f['first_ms']:6.0f} {f['drag_frames']:6d} {f['last_frame_after_release_ms']:13.0f}"
               f"            {f['harness_median_ms']:6.0f} {f['harness_p95_ms']:5.0f} {f['harness_first_ms']:5.0f}"
               for f in figures]
+    lines += [f"bars missed ({len(missed)}):"] + [f"  {m}" for m in missed]
     (ARTIFACTS / "browser_latency.txt").write_text("\n".join(lines) + "\n")
     print("\n" + "\n".join(lines))
 
@@ -224,9 +228,10 @@ def test_key_press_and_drag_latency_under_load(lab, dashboard, browser):
             f"kept busy by the test; load average before the test {quiet_load:.1f} on {cores} cores, during each "
             f"measurement in the table; harness: the test's round trip (Playwright to Chromium and back), not held "
             f"to the bars")
-    record(figures, note)
     missed = failures(figures)
-    if quiet_load < cores - 1:
-        assert not missed, "\n".join(missed)
-    elif missed:
-        print(f"NOT asserted (load average {quiet_load:.1f} on {cores} cores before the test):\n" + "\n".join(missed))
+    record(figures, note, missed)
+    measured = [(f["where"], f["explorer"]) for f in figures]
+    assert measured == [(where, cls.__name__) for where in ("Lab", "dashboard") for cls in ALL]
+    for f in figures:   # each press brought its plot (one that does not times out above), the drag drew
+        assert f["presses"] == ROUNDS * PRESSES and f["drag_frames"] >= 1, f
+        assert math.isfinite(f["last_frame_after_release_ms"]) and math.isfinite(f["after_drag_press_ms"]), f
