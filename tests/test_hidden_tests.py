@@ -70,3 +70,34 @@ def test_every_graded_cell_of_every_notebook_carries_a_hidden_test_and_m2_m3_are
     # cell, so nothing to hide; an instructor grades them by hand.
     assert graded["m2_own_problem"] == graded["m3_report"] == 0
     assert all(graded[stem] >= 1 for stem in CASES)
+
+
+def test_the_hidden_tests_of_04_carry_a_sway_mistake_forward_to_no_other_point():
+    import math
+
+    from scipy.integrate import solve_ivp
+    from test_mistakes import NB04, PRIMES, _cell, _namespace
+
+    from maneuverlib import load_ship
+    from maneuverlib.teach import grading
+
+    ns = _namespace()
+    for notebook, fn in PRIMES + tuple((NB04, f) for f in ("surge_rhs", "sway_rhs", "yaw_rhs", "abs_eom", "vlcc_rhs")):
+        source = _cell(notebook, fn)
+        exec(source.replace("- ship.mass_kg * u * r", "+ ship.mass_kg * v * r") if fn == "sway_rhs" else source, ns)
+    ship = load_ship()
+    u_c = ship.approach_speed_m_s
+    run = solve_ivp(ns["vlcc_rhs"], (0, 1000), [u_c, 0, 0, 0, 0, 0], args=(ship, u_c, 0.0), rtol=1e-8, atol=1e-10)
+    ns["r_end"] = math.degrees(run.y[2, -1])
+    hidden = {name: grading.hidden_test(name, argument) for name, argument in (
+        ("sway_rhs", "sway_rhs"), ("abs_eom", "abs_eom"), ("vlcc_rhs", "vlcc_rhs"), ("yaw_rate_after_1000_s", "r_end"))}
+    with pytest.raises(AssertionError, match="sway_rhs .graded test.: differs"):
+        exec(hidden["sway_rhs"], ns)
+    for name in ("abs_eom", "vlcc_rhs", "yaw_rate_after_1000_s"):   # solved, wired, integrated right: their points
+        exec(hidden[name], ns)
+    ns["r_end"] *= 1.01                                             # its own model integrated wrong: no point
+    with pytest.raises(AssertionError, match="r_end .graded test.: differs"):
+        exec(hidden["yaw_rate_after_1000_s"], ns)
+    exec(_cell(NB04, "abs_eom").replace("ship.mass_kg - k * L**3 * d.Xup", "ship.mass_kg"), ns)
+    with pytest.raises(AssertionError, match="abs_eom .graded test.: differs"):   # its own mistake: its point
+        exec(hidden["abs_eom"], ns)

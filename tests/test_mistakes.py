@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from maneuverlib.teach import selfcheck
+from maneuverlib import load_ship
+from maneuverlib.teach import compare, selfcheck
 
 ROOT = Path(__file__).resolve().parent.parent / "notebooks"
 
@@ -129,13 +130,53 @@ def test_the_exercise_cells_as_written_pass_their_checks():
     assert selfcheck.surge_rhs(_with(NB04, "surge_rhs", "", "", needs=PRIMES))
 
 
-def test_a_whole_abs_eom_with_only_the_surge_wrong_names_only_the_surge():
-    surge = (NB04, "surge_rhs")
+def _abs_eom_with_surge_without_mvr():
+    """Return the notebook's abs_eom over the key's right-hand sides, the surge's m v r left out."""
     ns = _namespace()
     for notebook, fn in PRIMES + ((NB04, "sway_rhs"), (NB04, "yaw_rhs")):
         exec(_cell(notebook, fn), ns)
-    exec(_cell(*surge).replace(" + ship.mass_kg * v * r", ""), ns)
+    exec(_cell(NB04, "surge_rhs").replace(" + ship.mass_kg * v * r", ""), ns)
     exec(_cell(NB04, "abs_eom"), ns)
-    verdict = selfcheck.abs_eom(ns["abs_eom"])
+    return ns["abs_eom"]
+
+
+def test_a_whole_abs_eom_with_only_the_surge_wrong_names_only_the_surge():
+    own = _abs_eom_with_surge_without_mvr()
+
+    def whole(t, state, ship, u_c, delta):  # its own forces: no surge_rhs of a notebook to carry from
+        return own(t, state, ship, u_c, delta)
+
+    verdict = selfcheck.abs_eom(whole)
     assert not verdict
     assert verdict.message == "abs_eom: looks like m v r (surge) is missing.", verdict.message
+
+
+def test_abs_eom_over_a_wrong_surge_rhs_keeps_its_point_and_names_the_surge_rhs():
+    verdict = selfcheck.abs_eom(_abs_eom_with_surge_without_mvr())
+    assert verdict and verdict.mistake == "carried"
+    assert verdict.message == ("abs_eom: your mass-matrix solve is right; its accelerations carry the mistake of "
+                               "your surge_rhs (its check above names it) - fix surge_rhs and run the cells from "
+                               "there again"), verdict.message
+    assert "abs_eom" not in compare.PASSED and "abs_eom" in compare.CARRIED  # the runs below keep the reference
+
+
+def test_vlcc_rhs_and_the_run_over_a_wrong_sway_rhs_keep_their_points():
+    ns = _namespace()
+    for notebook, fn in PRIMES + ((NB04, "surge_rhs"), (NB04, "yaw_rhs")):
+        exec(_cell(notebook, fn), ns)
+    exec(_cell(NB04, "sway_rhs").replace("- ship.mass_kg * u * r", "+ ship.mass_kg * v * r"), ns)
+    for fn in ("abs_eom", "vlcc_rhs"):
+        exec(_cell(NB04, fn), ns)
+    assert not selfcheck.sway_rhs(ns["sway_rhs"])
+    assert selfcheck.abs_eom(ns["abs_eom"]).mistake == "carried"
+    verdict = selfcheck.vlcc_rhs(ns["vlcc_rhs"])
+    assert verdict.mistake == "carried" and "carry the mistake of your sway_rhs" in verdict.message, verdict.message
+    ship = load_ship()
+    u_c = ship.approach_speed_m_s
+    run = solve_ivp(ns["vlcc_rhs"], (0, 1000), [u_c, 0, 0, 0, 0, 0], args=(ship, u_c, 0.0), rtol=1e-8, atol=1e-10)
+    r_end = math.degrees(run.y[2, -1])
+    assert abs(r_end - (-0.25)) > 0.1  # the wrong model's run: far from the VLCC's
+    verdict = selfcheck.yaw_rate_after_1000_s(r_end)
+    assert verdict.mistake == "carried" and "sway_rhs" in verdict.message, verdict.message
+    assert not selfcheck.yaw_rate_after_1000_s(r_end * 1.01)  # its own model integrated wrong: no point
+    assert not selfcheck.yaw_rate_after_1000_s(-0.25 * 1.01)

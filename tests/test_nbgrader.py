@@ -10,21 +10,18 @@ key's answer cell. `generate_feedback` writes the HTML, which must hold the verd
 the library's source and no path. Without nbgrader (the `instructor` extra) the test skips - except
 on CI (CI=true), where a skip would hide a failure.
 
-What a mistake costs: the point of the graded cell whose answer it changed, and - stated in CASCADE
-and asserted exactly - the points of the later checks that judge the student's own model as a whole:
-04's abs_eom check (the whole model on a test ship with no zero derivative: it names the equation that
-is wrong), its vlcc_rhs check (abs_eom plus the kinematics, on the VLCC: a term that vanishes there,
-Ydr or the astern sets, does not reach it) and the yaw rate of the student's own 1000 s run (where the
-mistake changes a straight run at rudder 0). That cascade is the course's design: these three judge
-the student's simulator, not one cell. Nothing else cascades: later cells that need a simulator take
-the library's reference when the student's failed its check (so 04's Nv-halved yaw rate keeps its
-point), and 06's and 07's graded functions are independent of one another.
+What a mistake costs: the point of the graded cell whose answer it changed, and no other (error
+carried forward). 04's abs_eom check accepts the mass-matrix solve of the student's own right-hand
+sides, its vlcc_rhs check the student's own abs_eom under right kinematics, and its 1000 s yaw rate
+the student's own vlcc_rhs integrated right - in the visible check and in the hidden test alike - so
+a wrong sway_rhs costs the sway_rhs point alone. Later cells that need a simulator take the library's
+reference when the student's model has not passed (so 04's Nv-halved yaw rate keeps its point too).
 
 Speed (a notebook's execution, mostly its kernel's imports, is the cost): a submission holds only the
 notebooks it changes (nbgrader scores a missing notebook 0 without running it; only the submitted
 notebooks' grades are compared), and mistakes that change different answer cells of a notebook share a
-submission when no one's own cell is among the cells another costs (so each own point is still
-attributable; the expected loss is the union, asserted exactly).
+submission (each costs only its own cell's point, so each stays attributable; the expected loss is the
+union, asserted exactly).
 """
 import html
 import os
@@ -64,15 +61,6 @@ DELEGATED = {
     "my_circle_test": ("circle_run", "from maneuverlib.teach.selfcheck import reference_circle_run as my_circle_test"),
     "first_overshoot_limit": ("first_overshoot_limit",
                               "from maneuverlib.criteria import first_overshoot_limit_deg as first_overshoot_limit"),
-}
-MODEL = {"abs_eom", "vlcc_rhs"}                      # 04's checks of the student's whole model
-RUN = {"yaw_rate_after_1000_s"}                      # 04's own 1000 s run, rudder amidships
-CASCADE = {  # mistake -> the later graded cells it costs besides its own (the module docstring says why)
-    "delta in degrees": MODEL, "delta converted twice": MODEL, "v'^2 instead of v'|v'|": MODEL,
-    "loading terms times eta": MODEL | RUN, "Ys forgotten": MODEL | RUN, "m v r in sway": MODEL | RUN,
-    "-m u r in yaw": MODEL | RUN,
-    "Ydr delta r' without |delta|": {"abs_eom"},     # Ydr = 0 for the VLCC
-    "surge with sets 1-2 only": {"abs_eom"},         # the VLCC's checks and run are at eta >= 0
 }
 # The mistakes' submissions: each group shares one (in a notebook its mistakes change different cells).
 ROUNDS = [
@@ -148,7 +136,7 @@ def _submission(answers, delegate=(), mistakes=()):
         assert out[grade_id] == answers[grade_id], f"two changes of one submission change the cell of {function}"
         assert out[grade_id].count(old) >= count, f"{old!r} is not in the answer cell of {function}"
         out[grade_id] = out[grade_id].replace(old, new)
-        costs.append((notebook, check.__name__, {check.__name__} | CASCADE.get(name, set())))
+        costs.append((notebook, check.__name__, {check.__name__}))
     lost = {}
     for k, (notebook, own, cost) in enumerate(costs):
         others = [c for j, (nb, _, c) in enumerate(costs) if j != k and nb == notebook]
@@ -184,7 +172,6 @@ def _course(tmp_path):
 
 def test_every_listed_mistake_of_01_04_06_07_is_submitted():
     assert sorted([*DELEGATED_WITH, *(n for group in ROUNDS for n in group)]) == sorted(NOTEBOOKS)
-    assert set(CASCADE) <= set(NOTEBOOKS)
 
 
 def test_nbgrader_round_trip_scores_reference_full_mistakes_their_own_points_delegation_and_blank_zero(tmp_path):

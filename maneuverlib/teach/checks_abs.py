@@ -6,17 +6,24 @@ need an astern command, u_c < 0). A wrong answer is compared with the usual mist
 :func:`mistaken_forces` from a term table written here, and the verdict names only the equation (and
 the term) that is wrong: abs_eom's accelerations are multiplied back by the mass matrix, so each of
 the three right-hand sides is judged on its own.
+
+Error carried forward: a mistake costs the check of the cell it is in, and no other. abs_eom passes
+when it solves M eta_dot = f right for the student's own three right-hand sides, vlcc_rhs when its
+kinematics are right and its accelerations are the student's own abs_eom's, and the 1000 s yaw rate
+when it is the student's own vlcc_rhs integrated right - each saying which exercise it carries the
+mistake of, while the runs below keep the library's reference (:func:`compare.own_or_reference`).
 """
 import itertools
 import math
 
 import numpy as np
+from scipy.integrate import solve_ivp
 
 from .. import abs_model, maneuvers
 from ..abs_model import accelerations, hull_forces, mass_matrix
 from ..maneuvers import straight_run
 from ..ship import DERIVATIVE_NAMES, modified, ship_or_default
-from .compare import compare, compare_value, same
+from .compare import CHECKED, FAILED, compare, compare_value, same
 
 EQUATIONS = ("surge", "sway", "yaw")
 MISTAKES = {  # name -> what the verdict says (the equation it is found in is added)
@@ -178,6 +185,41 @@ def _verdict(found):
 
 
 MODULES = (abs_model, maneuvers)  # an answer that calls into these hands the exercise to the library
+OWN_RHS = ("surge_rhs", "sway_rhs", "yaw_rhs")  # the exercises abs_eom calls (its error carried forward)
+
+
+def _own(student, names):
+    """Return the student's functions names from the notebook the answer was defined in (None if one is missing)."""
+    scope = getattr(student, "__globals__", {})
+    own = [scope.get(n) for n in names]
+    return own if all(callable(f) for f in own) else None
+
+
+def _carried_message(start, exercises, fallback):
+    """Return the verdict of an answer that carries the mistake of the failed exercises among exercises."""
+    names = " and ".join(n for n in exercises if n in FAILED) or fallback
+    checks = "their checks above name it" if " and " in names else "its check above names it"
+    return f"{start} carry the mistake of your {names} ({checks}) - fix {names} and run the cells from there again"
+
+
+def _carried_solve(student, plain):
+    """Return carry(got, expected) of abs_eom: the mass-matrix solve of the student's own right-hand sides."""
+    masses = [mass_matrix(c[3]) for c in plain]
+
+    def carry(got, expected):
+        own = _own(student, OWN_RHS)
+        if own is None:
+            return ""
+        forces = [np.array([float(f(*c)) for f in own]) for c in plain]
+        if not same(got, [np.linalg.solve(m, f) for m, f in zip(masses, forces)], 1e-8, 1e-14):
+            return ""
+        wrong = [name for k, name in enumerate(OWN_RHS)
+                 if not same([f[k:k + 1] for f in forces], [reference_forces(*c)[k:k + 1] for c in plain], 1e-8, 1e-6)]
+        return _carried_message("your mass-matrix solve is right; its accelerations", wrong, " and ".join(wrong)) \
+            if wrong else ""
+
+    carry.spec = ("solve", OWN_RHS, masses)
+    return carry
 
 
 def _check_equation(name, student, index, ship):
@@ -239,7 +281,7 @@ def abs_eom(student, ship=None):
 
     mistakes = [(text, whole(kind)) for kind, text in WHOLE_MISTAKES.items()]
     return compare("abs_eom", student, reference, cases, mistakes, rtol=1e-8, atol=1e-14, modules=MODULES,
-                   diagnose=diagnose,
+                   diagnose=diagnose, carry=_carried_solve(student, plain),
                    describe=lambda c: f"u, v, r = {np.round(c[1], 5).tolist()}, u_c = {c[3]:.4g}, "
                                       f"delta = {c[4]:.3f} rad on the {c[2].name}")
 
@@ -278,17 +320,55 @@ def vlcc_rhs(student):
         ("psi converted to radians a second time: the state's heading is in rad already", _vlcc_rhs("twice")),
         ("cos and sin swapped: x0 (north) grows with u cos(psi), y0 (east) with u sin(psi)", _vlcc_rhs(swap=True)),
     ]
-    return compare("vlcc_rhs", student, _vlcc_rhs(), _kinematics_cases(), mistakes, rtol=1e-7, atol=1e-12,
-                   modules=(maneuvers,),
+    cases = _kinematics_cases()
+
+    def carry(got, expected):
+        # Error carried forward: the kinematics right, the accelerations those of the student's own abs_eom.
+        own = _own(student, ("abs_eom",))
+        if own is None:
+            return ""
+        accelerations_ = [np.asarray(own[0](*c), dtype=float).ravel()[:3] for c in cases]
+        if (not same(got, [np.concatenate([a, e[3:]]) for a, e in zip(accelerations_, expected)], 1e-7, 1e-12)
+                or same(accelerations_, [e[:3] for e in expected], 1e-7, 1e-12)):
+            return ""
+        return _carried_message("your kinematics are right; u_dot, v_dot and r_dot", (*OWN_RHS, "abs_eom"), "abs_eom")
+
+    carry.spec = ("eom", "abs_eom", 3)
+    return compare("vlcc_rhs", student, _vlcc_rhs(), cases, mistakes, rtol=1e-7, atol=1e-12,
+                   modules=(maneuvers,), carry=carry,
                    describe=lambda c: f"state {np.round(c[1], 4).tolist()}, delta = {c[4]:.2f} rad")
+
+
+RUN_TOLERANCES = {"rtol": 1e-8, "atol": 1e-10}  # the notebook's 1000 s run (its hint gives them)
+
+
+def own_yaw_rate_deg_s(rhs, ship, u_c, duration_s):
+    """Return the yaw rate (deg/s) at duration_s of rhs integrated from the straight course, rudder amidships."""
+    run = solve_ivp(rhs, (0.0, duration_s), [u_c, 0.0, 0.0, 0.0, 0.0, 0.0], args=(ship, u_c, 0.0), **RUN_TOLERANCES)
+    return math.degrees(run.y[2, -1]) if run.success else math.nan
 
 
 def yaw_rate_after_1000_s(r_deg_s):
     """Check the yaw rate (deg/s) of the student's own 1000 s run at 15 kn, rudder amidships."""
-    expected = straight_run(duration_s=1000).metrics["r_deg_s"]
+    ship = ship_or_default(None)
+    expected = straight_run(ship, duration_s=1000).metrics["r_deg_s"]
     mistakes = [("rad/s: give the yaw rate in deg/s (math.degrees)", math.radians(expected)),
                 ("the yaw rate with the wrong sign (negative = turning to port)", -expected)]
-    return compare_value("yaw_rate_after_1000_s", r_deg_s, expected, mistakes, rtol=1e-4, unit=" deg/s")
+
+    def carry(number):
+        # Error carried forward: the student's own vlcc_rhs (right or wrong) integrated right.
+        own = CHECKED.get("vlcc_rhs")
+        if own is None:
+            return ""
+        mine = own_yaw_rate_deg_s(own, ship, ship.approach_speed_m_s, 1000.0)
+        if not math.isclose(number, mine, rel_tol=1e-4) or math.isclose(mine, expected, rel_tol=1e-4):
+            return ""
+        return _carried_message("your own vlcc_rhs integrated right; the run and its yaw rate",
+                                (*OWN_RHS, "abs_eom", "vlcc_rhs"), "vlcc_rhs")
+
+    carry.spec = ("integrate", "vlcc_rhs", ship, ship.approach_speed_m_s, 1000.0, RUN_TOLERANCES)
+    return compare_value("yaw_rate_after_1000_s", r_deg_s, expected, mistakes, rtol=1e-4, unit=" deg/s",
+                         carry=carry)
 
 
 def yaw_rate_with_half_nv(r_deg_s):

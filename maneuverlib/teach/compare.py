@@ -23,6 +23,10 @@ BLANK = " is not written yet - "  # the verdict on a blank answer: "<name> is no
 FAILED: dict = {}  # exercise name -> the verdict of its latest failed check (the cell guard names it)
 RECORD: dict = {}  # exercise name -> what its check compared with (the graded release's hidden tests store it)
 PASSED: dict = {}  # exercise name -> the answer (function) that passed its latest check
+# exercise name -> the answer whose own part passed while it carries the mistake of an exercise it calls
+# (error carried forward: the point is its own, the runs below still take the library's reference)
+CARRIED: dict = {}
+CHECKED: dict = {}  # exercise name -> the answer its latest check could run (right or wrong)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,16 +47,28 @@ class CheckResult:
 def passed(name, message, answer=None):
     """Return a passed CheckResult for exercise name, printing its message (a failed one is shown by the assert)."""
     FAILED.pop(name, None)
+    CARRIED.pop(name, None)
     if answer is not None:
         PASSED[name] = answer
     print("✓ " + message)
     return CheckResult(True, message)
 
 
+def carried(name, message, answer):
+    """Return a passed CheckResult for an answer whose own part is right but which carries the mistake of an
+    exercise it calls (that exercise's check has failed and names it): the runs below keep the reference."""
+    FAILED.pop(name, None)
+    PASSED.pop(name, None)
+    CARRIED[name] = answer
+    print("✓ " + message)
+    return CheckResult(True, message, mistake="carried")
+
+
 def failed(name, message, mistake=""):
     """Return a failed CheckResult for exercise name, remembered for the cells that depend on it."""
     FAILED[name] = message
     PASSED.pop(name, None)
+    CARRIED.pop(name, None)
     return CheckResult(False, message, mistake)
 
 
@@ -62,6 +78,10 @@ def own_or_reference(name, reference):
     if answer is not None:
         print(f"The runs below use your {name} (it passed its check).")
         return answer
+    if name in CARRIED:
+        print(f"The runs below use the library's reference in place of your {name}: its own part is right, but it "
+              "carries the mistake of an exercise above (whose check names it).")
+        return reference
     print(f"The runs below use the library's reference in place of your {name}: it has not passed its check yet.")
     return reference
 
@@ -242,11 +262,13 @@ def ignores_message(name, labels):
 
 
 def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, describe=None, modules=(),
-            diagnose=None):
+            diagnose=None, carry=None):
     """Run student and reference at cases; recognise a mistake or an ignored parameter; return a CheckResult.
 
     ``modules`` hold the reference: an answer reaching into them is a delegation. ``diagnose(got)``
-    may name the mistakes of a wrong answer part by part (a message, or '' to go on).
+    may name the mistakes of a wrong answer part by part (a message, or '' to go on). ``carry(got,
+    expected)`` may accept a wrong answer whose own part is right and whose error comes from an exercise
+    it calls (a message for :func:`carried`, or ''); ``carry.spec`` is what the hidden test stores for it.
     """
     if not callable(student):
         return failed(name, f"{name}: expected a function, got {type(student).__name__} {student!r:.60}.")
@@ -259,11 +281,19 @@ def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, des
         return failed(name, blank_message(name, student, error), mistake="blank")
     except Exception as error:  # a student's bug: report it readably
         return failed(name, f"{name}: calling your function raised {type(error).__name__}: {error}")
+    CHECKED[name] = student
     expected = evaluate(reference, cases)
-    RECORD[name] = ("function", cases, expected, rtol, atol, prefixes(modules))
+    RECORD[name] = ("function", cases, expected, rtol, atol, prefixes(modules), getattr(carry, "spec", None))
     bad = [k for k, (a, b) in enumerate(zip(got, expected)) if not same([a], [b], rtol, atol)]
     if not bad:
         return passed(name, f"{name}: matches the reference at all {len(cases)} test states. Well done!", student)
+    if carry is not None:
+        try:
+            message = carry(got, expected)
+        except Exception:  # the exercise it calls does not run: no error to carry forward
+            message = ""
+        if message:
+            return carried(name, f"{name}: {message}", student)
     for description, wrong in mistakes:
         try:
             wrong_out = evaluate(wrong, cases)
@@ -287,17 +317,28 @@ def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, des
                         f"{np.round(expected[k], 6).tolist()}, got {np.round(got[k], 6).tolist()}.")
 
 
-def compare_value(name, value, expected, mistakes=(), rtol=2e-3, unit=""):
-    """Check one number against the reference; name a recognised mistake; return a CheckResult."""
+def compare_value(name, value, expected, mistakes=(), rtol=2e-3, unit="", carry=None):
+    """Check one number against the reference; name a recognised mistake; return a CheckResult.
+
+    ``carry(number)`` may accept a number computed right from an exercise that is wrong (a message, or
+    ''); ``carry.spec`` is what the hidden test stores for it.
+    """
     try:
         number = float(value)
     except (TypeError, ValueError):
         return failed(name, f"{name}: expected a number, got {value!r:.60}.")
     if not math.isfinite(number):
         return failed(name, f"{name}: expected a finite number, got {number!r}.")
-    RECORD[name] = ("value", float(expected), rtol)
+    RECORD[name] = ("value", float(expected), rtol, getattr(carry, "spec", None))
     if math.isclose(number, expected, rel_tol=rtol, abs_tol=1e-12):
         return passed(name, f"{name}: {number:.4g}{unit} agrees with the reference. Well done!")
+    if carry is not None:
+        try:
+            message = carry(number)
+        except Exception:
+            message = ""
+        if message:
+            return carried(name, f"{name}: {number:.4g}{unit} - {message}", None)
     for description, wrong in mistakes:
         if math.isclose(number, wrong, rel_tol=rtol, abs_tol=1e-12):
             return failed(name, f"{name}: {number:.4g}{unit} looks like {description}.", mistake=description)

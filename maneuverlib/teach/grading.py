@@ -46,8 +46,10 @@ def hidden_test(name, argument):
     if check is None:
         return ""
     compare.RECORD.pop(_recorded_name(check), None)
+    compare.CHECKED.clear()  # no answer of an earlier check for this one to carry an error from
     check(_recorder if _takes_function(check) else 0.0)
-    compare.FAILED.clear()
+    for verdicts in (compare.FAILED, compare.CARRIED, compare.CHECKED):
+        verdicts.clear()
     record = compare.RECORD.get(_recorded_name(check))
     if record is None:
         return ""
@@ -57,19 +59,25 @@ def hidden_test(name, argument):
     differs = f"\"{label}: differs from the stored reference values\""
     head = ["import base64, inspect, math, pickle, types", "import numpy as np", ""]
     if kind == "value":
-        expected, rtol = data
-        body = [f"assert isinstance({argument}, (int, float, np.floating)) and math.isclose(float({argument}), "
-                f"{expected!r}, rel_tol={rtol!r}, abs_tol=1e-12), \"{label}: differs from the stored reference value\""]
+        expected, rtol, carry = data
+        body = [f"_ok = isinstance({argument}, (int, float, np.floating)) and math.isclose(float({argument}), "
+                f"{expected!r}, rel_tol={rtol!r}, abs_tol=1e-12)",
+                *_carried_value(argument, rtol, carry),
+                f"assert _ok, \"{label}: differs from the stored reference value\""]
         return "\n".join(["### BEGIN HIDDEN TESTS", *head, *body, "### END HIDDEN TESTS"])
     helpers = _helpers().splitlines()
     if kind == "function":
-        cases, expected, rtol, atol, prefixes = data
-        body = [f"_cases, _expected = pickle.loads(base64.b64decode({_blob((cases, expected))!r}))",
+        cases, expected, rtol, atol, prefixes, carry = data
+        carried = carry[-1] if carry else None
+        agree = (f"all(g.shape == e.shape and np.allclose(g, e, rtol={rtol!r}, atol={atol!r}) "
+                 "for g, e in zip(_got, {}))")
+        body = [f"_cases, _expected, _carry = pickle.loads(base64.b64decode({_blob((cases, expected, carried))!r}))",
                 f"_target = next(library_names({argument}, {prefixes!r}, set()), '')",
                 refused,
                 f"_got = [np.asarray({argument}(*c), dtype=float).ravel() for c in _cases]",
-                f"assert len(_got) == len(_expected) and all(g.shape == e.shape and np.allclose(g, e, rtol={rtol!r}, "
-                f"atol={atol!r}) for g, e in zip(_got, _expected)), {differs}"]
+                f"_ok = len(_got) == len(_expected) and {agree.format('_expected')}",
+                *_carried_function(carry, agree),
+                f"assert _ok, {differs}"]
     else:  # a driver: its marks at the stored calls
         ship, calls, expected, names, atol, prefixes = data
         body = [f"_ship, _calls, _expected = pickle.loads(base64.b64decode({_blob((ship, calls, expected))!r}))",
@@ -81,6 +89,49 @@ def hidden_test(name, argument):
                 "for x in (float(_marks[n][0]), s[3], s[4], math.degrees(s[5]))]",
                 f"    assert np.allclose(_g, _e, rtol=1e-4, atol={atol!r}), {differs}"]
     return "\n".join(["### BEGIN HIDDEN TESTS", *head, *helpers, *body, "### END HIDDEN TESTS"])
+
+
+def _carried_function(carry, agree):
+    """Return the hidden-test lines that accept an error carried forward from the exercises a function calls.
+
+    abs_eom ("solve"): its accelerations are the stored mass matrices' solve of the student's own
+    right-hand sides; vlcc_rhs ("eom"): its first n outputs are the student's own abs_eom's and the rest
+    the stored reference. The student's functions are read from the notebook by name.
+    """
+    if not carry:
+        return []
+    if carry[0] == "solve":
+        _, names, _ = carry
+        alternative = (f"[np.linalg.solve(_m, [float(f(float(c[1][0]), float(c[1][1]), float(c[1][2]), *c[2:])) "
+                       f"for f in [globals()[n] for n in {list(names)!r}]]) for _m, c in zip(_carry, _cases)]")
+    else:  # "eom"
+        _, name, n = carry
+        alternative = (f"[np.concatenate([np.asarray(globals()[{name!r}](*c), dtype=float).ravel()[:{n}], e[{n}:]]) "
+                       "for c, e in zip(_cases, _expected)]")
+    return ["if not _ok:  # error carried forward: right for the student's own exercises it calls",
+            "    try:",
+            f"        _alternative = {alternative}",
+            f"        _ok = len(_got) == len(_alternative) and {agree.format('_alternative')}",
+            "    except Exception:",
+            "        _ok = False"]
+
+
+def _carried_value(argument, rtol, carry):
+    """Return the hidden-test lines that accept a number computed right from the student's own (wrong)
+    function: the 1000 s run ("integrate") of the student's vlcc_rhs, redone here with scipy."""
+    if not carry:
+        return []
+    _, name, ship, u_c, duration_s, tolerances = carry
+    return ["if not _ok:  # error carried forward: the student's own model integrated right",
+            "    try:",
+            "        from scipy.integrate import solve_ivp",
+            f"        _ship, _u_c, _tol = pickle.loads(base64.b64decode({_blob((ship, u_c, tolerances))!r}))",
+            f"        _run = solve_ivp(globals()[{name!r}], (0.0, {duration_s!r}), [_u_c, 0.0, 0.0, 0.0, 0.0, 0.0], "
+            "args=(_ship, _u_c, 0.0), **_tol)",
+            f"        _ok = bool(_run.success) and math.isclose(float({argument}), math.degrees(_run.y[2, -1]), "
+            f"rel_tol={rtol!r})",
+            "    except Exception:",
+            "        _ok = False"]
 
 
 def _takes_function(check):
