@@ -101,3 +101,21 @@ def test_the_hidden_tests_of_04_carry_a_sway_mistake_forward_to_no_other_point()
     exec(_cell(NB04, "abs_eom").replace("ship.mass_kg - k * L**3 * d.Xup", "ship.mass_kg"), ns)
     with pytest.raises(AssertionError, match="abs_eom .graded test.: differs"):   # its own mistake: its point
         exec(hidden["abs_eom"], ns)
+
+
+def test_redefining_the_right_hand_sides_as_zeros_gains_abs_eom_no_point():
+    from test_mistakes import NB04, PRIMES, _cell, _namespace
+
+    from maneuverlib.teach import grading, selfcheck
+
+    ns = _namespace()
+    for notebook, fn in PRIMES + tuple((NB04, f) for f in ("surge_rhs", "sway_rhs", "yaw_rhs")):
+        exec(_cell(notebook, fn), ns)
+    # A student who skips the mass matrix: zero right-hand sides in, zero accelerations out.
+    exec("surge_rhs = sway_rhs = yaw_rhs = lambda *args: 0.0\n\n"
+         "def abs_eom(t, s, ship, u_c, delta):\n    return np.zeros(3)\n", ns)
+    verdict = selfcheck.abs_eom(ns["abs_eom"])
+    assert not verdict and verdict.mistake != "carried", verdict.message
+    with pytest.raises(AssertionError, match="abs_eom .graded test.: differs"):
+        exec(grading.hidden_test("abs_eom", "abs_eom"), ns)
+    assert ns["surge_rhs"](0, 0, 0, None, 0, 0) == 0.0   # the hidden test put the notebook's functions back

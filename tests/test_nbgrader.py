@@ -11,11 +11,12 @@ the library's source and no path. Without nbgrader (the `instructor` extra) the 
 on CI (CI=true), where a skip would hide a failure.
 
 What a mistake costs: the point of the graded cell whose answer it changed, and no other (error
-carried forward). 04's abs_eom check accepts the mass-matrix solve of the student's own right-hand
-sides, its vlcc_rhs check the student's own abs_eom under right kinematics, and its 1000 s yaw rate
-the student's own vlcc_rhs integrated right - in the visible check and in the hidden test alike - so
-a wrong sway_rhs costs the sway_rhs point alone. Later cells that need a simulator take the library's
-reference when the student's model has not passed (so 04's Nv-halved yaw rate keeps its point too).
+carried forward). 04's abs_eom check accepts an abs_eom that, run with the reference right-hand
+sides in place of the student's, gives the reference; its vlcc_rhs check the same over the reference
+abs_eom; its 1000 s yaw rate the student's own vlcc_rhs integrated right - in the visible check and in
+the hidden test alike - so a wrong sway_rhs costs the sway_rhs point alone. Later cells that need a
+simulator take the library's reference when the student's model has not passed (so 04's Nv-halved yaw
+rate keeps its point too).
 
 Speed (a notebook's execution, mostly its kernel's imports, is the cost): a submission holds only the
 notebooks it changes (nbgrader scores a missing notebook 0 without running it; only the submitted

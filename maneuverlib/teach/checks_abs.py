@@ -8,10 +8,12 @@ the term) that is wrong: abs_eom's accelerations are multiplied back by the mass
 the three right-hand sides is judged on its own.
 
 Error carried forward: a mistake costs the check of the cell it is in, and no other. abs_eom passes
-when it solves M eta_dot = f right for the student's own three right-hand sides, vlcc_rhs when its
-kinematics are right and its accelerations are the student's own abs_eom's, and the 1000 s yaw rate
-when it is the student's own vlcc_rhs integrated right - each saying which exercise it carries the
-mistake of, while the runs below keep the library's reference (:func:`compare.own_or_reference`).
+when, run with the reference right-hand sides in place of the student's (:func:`with_reference_for`),
+it gives the reference accelerations; vlcc_rhs when, run with the reference abs_eom in place of the
+student's, it gives the reference; the 1000 s yaw rate when it is the student's own vlcc_rhs
+integrated right. Each says which exercise it carries the mistake of, and the runs below keep the
+library's reference (:func:`compare.own_or_reference`). Swapping in the reference, rather than
+trusting the student's own functions, leaves nothing to gain from redefining them (zeros in, zeros out).
 """
 import itertools
 import math
@@ -23,7 +25,7 @@ from .. import abs_model, maneuvers
 from ..abs_model import accelerations, hull_forces, mass_matrix
 from ..maneuvers import straight_run
 from ..ship import DERIVATIVE_NAMES, modified, ship_or_default
-from .compare import CHECKED, FAILED, compare, compare_value, same
+from .compare import CHECKED, FAILED, compare, compare_value, evaluate, same
 
 EQUATIONS = ("surge", "sway", "yaw")
 MISTAKES = {  # name -> what the verdict says (the equation it is found in is added)
@@ -195,6 +197,18 @@ def _own(student, names):
     return own if all(callable(f) for f in own) else None
 
 
+def with_reference_for(student, references, cases):
+    """Return student's outputs at cases with the notebook's functions named in references (name -> reference
+    function) replaced by the references while it runs: what the answer gives when what it calls is right."""
+    scope = student.__globals__
+    saved = {name: scope[name] for name in references}
+    try:
+        scope.update(references)
+        return [np.asarray(student(*c), dtype=float).ravel() for c in cases]
+    finally:
+        scope.update(saved)
+
+
 def _carried_message(start, exercises, fallback):
     """Return the verdict of an answer that carries the mistake of the failed exercises among exercises."""
     names = " and ".join(n for n in exercises if n in FAILED) or fallback
@@ -202,24 +216,39 @@ def _carried_message(start, exercises, fallback):
     return f"{start} carry the mistake of your {names} ({checks}) - fix {names} and run the cells from there again"
 
 
-def _carried_solve(student, plain):
-    """Return carry(got, expected) of abs_eom: the mass-matrix solve of the student's own right-hand sides."""
-    masses = [mass_matrix(c[3]) for c in plain]
-
+def _carry(student, names, references, cases, rtol, atol, start, culprits):
+    """Return carry(got, expected) for compare: the answer passes when, with the references in place of the
+    exercises names it calls, it gives the reference at cases (error carried forward). culprits() returns the
+    exercises whose mistake it then carries (those among them that failed their checks are named)."""
     def carry(got, expected):
-        own = _own(student, OWN_RHS)
-        if own is None:
+        exercises = culprits() if _own(student, names) is not None else []
+        if not exercises:
             return ""
-        forces = [np.array([float(f(*c)) for f in own]) for c in plain]
-        if not same(got, [np.linalg.solve(m, f) for m, f in zip(masses, forces)], 1e-8, 1e-14):
+        if not same(with_reference_for(student, dict(zip(names, references)), cases), expected, rtol, atol):
             return ""
-        wrong = [name for k, name in enumerate(OWN_RHS)
-                 if not same([f[k:k + 1] for f in forces], [reference_forces(*c)[k:k + 1] for c in plain], 1e-8, 1e-6)]
-        return _carried_message("your mass-matrix solve is right; its accelerations", wrong, " and ".join(wrong)) \
-            if wrong else ""
+        return _carried_message(start, exercises, " and ".join(exercises))
 
-    carry.spec = ("solve", OWN_RHS, masses)
     return carry
+
+
+def _evaluates_otherwise(func, reference, cases):
+    """Return whether func differs from reference at cases (or cannot be evaluated there)."""
+    try:
+        return not same(evaluate(func, cases), evaluate(reference, cases), 1e-8, 1e-6)
+    except Exception:
+        return True
+
+
+def _rhs_reference(index):
+    """Return the reference of one right-hand side (index 0 surge, 1 sway, 2 yaw) with the student's signature."""
+    def f(u, v, r, ship, u_c, delta):
+        return float(reference_forces(u, v, r, ship, u_c, delta)[index])
+    return f
+
+
+def _eom_reference(t, eta_state, ship, u_c, delta):
+    """Return the reference accelerations with the signature of the student's abs_eom."""
+    return accelerations(ship, float(eta_state[0]), float(eta_state[1]), float(eta_state[2]), delta, u_c)
 
 
 def _check_equation(name, student, index, ship):
@@ -280,8 +309,15 @@ def abs_eom(student, ship=None):
         return _verdict(found) if found and any(found.values()) else ""
 
     mistakes = [(text, whole(kind)) for kind, text in WHOLE_MISTAKES.items()]
+    def wrong_rhs():
+        own = _own(student, OWN_RHS) or ()
+        return [n for k, (n, f) in enumerate(zip(OWN_RHS, own)) if _evaluates_otherwise(f, _rhs_reference(k), plain)]
+
+    carry = _carry(student, OWN_RHS, [_rhs_reference(k) for k in range(3)], cases, 1e-8, 1e-14,
+                   "your mass-matrix solve is right; its accelerations", wrong_rhs)
+    carry.spec = ("substitute", OWN_RHS, [[f(*c) for f in map(_rhs_reference, range(3))] for c in plain])
     return compare("abs_eom", student, reference, cases, mistakes, rtol=1e-8, atol=1e-14, modules=MODULES,
-                   diagnose=diagnose, carry=_carried_solve(student, plain),
+                   diagnose=diagnose, carry=carry,
                    describe=lambda c: f"u, v, r = {np.round(c[1], 5).tolist()}, u_c = {c[3]:.4g}, "
                                       f"delta = {c[4]:.3f} rad on the {c[2].name}")
 
@@ -321,19 +357,10 @@ def vlcc_rhs(student):
         ("cos and sin swapped: x0 (north) grows with u cos(psi), y0 (east) with u sin(psi)", _vlcc_rhs(swap=True)),
     ]
     cases = _kinematics_cases()
-
-    def carry(got, expected):
-        # Error carried forward: the kinematics right, the accelerations those of the student's own abs_eom.
-        own = _own(student, ("abs_eom",))
-        if own is None:
-            return ""
-        accelerations_ = [np.asarray(own[0](*c), dtype=float).ravel()[:3] for c in cases]
-        if (not same(got, [np.concatenate([a, e[3:]]) for a, e in zip(accelerations_, expected)], 1e-7, 1e-12)
-                or same(accelerations_, [e[:3] for e in expected], 1e-7, 1e-12)):
-            return ""
-        return _carried_message("your kinematics are right; u_dot, v_dot and r_dot", (*OWN_RHS, "abs_eom"), "abs_eom")
-
-    carry.spec = ("eom", "abs_eom", 3)
+    carry = _carry(student, ("abs_eom",), [_eom_reference], cases, 1e-7, 1e-12,
+                   "your kinematics are right; u_dot, v_dot and r_dot",
+                   lambda: [n for n in (*OWN_RHS, "abs_eom") if n in FAILED] or ["abs_eom"])
+    carry.spec = ("substitute", ("abs_eom",), [[_eom_reference(*c)] for c in cases])
     return compare("vlcc_rhs", student, _vlcc_rhs(), cases, mistakes, rtol=1e-7, atol=1e-12,
                    modules=(maneuvers,), carry=carry,
                    describe=lambda c: f"state {np.round(c[1], 4).tolist()}, delta = {c[4]:.2f} rad")

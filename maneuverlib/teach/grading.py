@@ -70,13 +70,13 @@ def hidden_test(name, argument):
         cases, expected, rtol, atol, prefixes, carry = data
         carried = carry[-1] if carry else None
         agree = (f"all(g.shape == e.shape and np.allclose(g, e, rtol={rtol!r}, atol={atol!r}) "
-                 "for g, e in zip(_got, {}))")
+                 "for g, e in zip({}, _expected))")
         body = [f"_cases, _expected, _carry = pickle.loads(base64.b64decode({_blob((cases, expected, carried))!r}))",
                 f"_target = next(library_names({argument}, {prefixes!r}, set()), '')",
                 refused,
                 f"_got = [np.asarray({argument}(*c), dtype=float).ravel() for c in _cases]",
-                f"_ok = len(_got) == len(_expected) and {agree.format('_expected')}",
-                *_carried_function(carry, agree),
+                f"_ok = len(_got) == len(_expected) and {agree.format('_got')}",
+                *_carried_function(carry, argument, agree),
                 f"assert _ok, {differs}"]
     else:  # a driver: its marks at the stored calls
         ship, calls, expected, names, atol, prefixes = data
@@ -91,29 +91,32 @@ def hidden_test(name, argument):
     return "\n".join(["### BEGIN HIDDEN TESTS", *head, *helpers, *body, "### END HIDDEN TESTS"])
 
 
-def _carried_function(carry, agree):
+def _carried_function(carry, argument, agree):
     """Return the hidden-test lines that accept an error carried forward from the exercises a function calls.
 
-    abs_eom ("solve"): its accelerations are the stored mass matrices' solve of the student's own
-    right-hand sides; vlcc_rhs ("eom"): its first n outputs are the student's own abs_eom's and the rest
-    the stored reference. The student's functions are read from the notebook by name.
+    ("substitute", names, values): with the notebook's functions names replaced, while the answer runs
+    at the stored case k, by ones returning the stored reference values[k][i], the answer must give the
+    stored reference - abs_eom over the right-hand sides, vlcc_rhs over abs_eom. An answer that does not
+    call them, or calls them wrongly, gains nothing; the notebook's own functions are put back.
     """
     if not carry:
         return []
-    if carry[0] == "solve":
-        _, names, _ = carry
-        alternative = (f"[np.linalg.solve(_m, [float(f(float(c[1][0]), float(c[1][1]), float(c[1][2]), *c[2:])) "
-                       f"for f in [globals()[n] for n in {list(names)!r}]]) for _m, c in zip(_carry, _cases)]")
-    else:  # "eom"
-        _, name, n = carry
-        alternative = (f"[np.concatenate([np.asarray(globals()[{name!r}](*c), dtype=float).ravel()[:{n}], e[{n}:]]) "
-                       "for c, e in zip(_cases, _expected)]")
-    return ["if not _ok:  # error carried forward: right for the student's own exercises it calls",
+    _, names, _ = carry
+    return ["if not _ok:  # error carried forward: the answer with the reference in place of what it calls",
+            f"    _names, _case = {list(names)!r}, [0]",
+            "    _saved = {n: globals()[n] for n in _names if n in globals()}",
             "    try:",
-            f"        _alternative = {alternative}",
-            f"        _ok = len(_got) == len(_alternative) and {agree.format('_alternative')}",
+            "        for _i, _n in enumerate(_names):",
+            "            globals()[_n] = (lambda i: lambda *args, **kwargs: _carry[_case[0]][i])(_i)",
+            "        _alternative = []",
+            "        for _k, _c in enumerate(_cases):",
+            "            _case[0] = _k",
+            f"            _alternative.append(np.asarray({argument}(*_c), dtype=float).ravel())",
+            f"        _ok = len(_alternative) == len(_expected) and {agree.format('_alternative')}",
             "    except Exception:",
-            "        _ok = False"]
+            "        _ok = False",
+            "    finally:",
+            "        globals().update(_saved)"]
 
 
 def _carried_value(argument, rtol, carry):
