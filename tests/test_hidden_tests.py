@@ -119,3 +119,28 @@ def test_redefining_the_right_hand_sides_as_zeros_gains_abs_eom_no_point():
     with pytest.raises(AssertionError, match="abs_eom .graded test.: differs"):
         exec(grading.hidden_test("abs_eom", "abs_eom"), ns)
     assert ns["surge_rhs"](0, 0, 0, None, 0, 0) == 0.0   # the hidden test put the notebook's functions back
+
+
+def test_the_hidden_tests_of_the_circle_metrics_and_overshoots_decide_as_their_checks():
+    from test_mistakes import MISTAKES, NB06, NB07, SWAPPED, _cell, _namespace
+
+    from maneuverlib.teach import grading
+
+    ns = _namespace()
+    for fn in ("advance_and_transfer", "my_circle_metrics"):
+        exec(_cell(NB06, fn), ns)
+    exec(_cell(NB07, "my_overshoots"), ns)
+    metrics = grading.hidden_test("circle_metrics", "my_circle_metrics")
+    overshoots = grading.hidden_test("zigzag_overshoots", "my_overshoots")
+    exec(metrics, ns)
+    exec(overshoots, ns)
+    exec(_cell(NB06, "advance_and_transfer").replace(*SWAPPED), ns)   # its mistake carried: the metrics keep a point
+    exec(metrics, ns)
+    for name, hidden in (("metrics: tactical diameter at 90 deg", metrics), ("overshoots in radians", overshoots)):
+        _, (notebook, function, old, new, _, _), _ = MISTAKES[name]
+        exec(_cell(notebook, function).replace(old, new), ns)
+        with pytest.raises(AssertionError, match=f"{function} .graded test.: differs"):
+            exec(hidden, ns)
+    exec("def my_overshoots(marks, heading_deg):\n    return {'first': 1.0}\n", ns)   # not a list: no point, no crash
+    with pytest.raises(AssertionError, match="my_overshoots .graded test."):
+        exec(overshoots, ns)

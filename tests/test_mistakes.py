@@ -97,6 +97,12 @@ MISTAKES = {
     "first rudder to starboard": (selfcheck.zigzag_run, (NB07, "my_zigzag_test", FIRST_RUDDER,
                                                          "command, side = -math.radians(rudder_deg), 1.0", 1, ()),
                                   "the first rudder goes to starboard"),
+    "metrics: tactical diameter at 90 deg": (selfcheck.circle_metrics, (
+        NB06, "my_circle_metrics", '"tactical_diameter_m": advance_and_transfer(e[3], e[4], e[5], s180[3], s180[4])[1]',
+        '"tactical_diameter_m": transfer', 1, ((NB06, "advance_and_transfer"),)), "read at the 90 deg mark"),
+    "overshoots in radians": (selfcheck.zigzag_overshoots, (
+        NB07, "my_overshoots", 'abs(math.degrees(marks[f"extreme_{k}"][1][5]))', 'abs(marks[f"extreme_{k}"][1][5])',
+        1, ()), "the heading in radians"),
     # M1: the turning distances from a cleaned record
     "M1 signed distances": (selfcheck.record_turning, (M1, "record_turning", M1_RETURN,
                                                         "return advance, across_90, along_across(crossing(180.0))[1]",
@@ -128,6 +134,15 @@ def test_the_exercise_cells_as_written_pass_their_checks():
     assert selfcheck.record_turning(_with(M1, "record_turning", "", ""))
     assert selfcheck.sway_rhs(_with(NB04, "sway_rhs", "", "", needs=PRIMES))
     assert selfcheck.surge_rhs(_with(NB04, "surge_rhs", "", "", needs=PRIMES))
+    assert selfcheck.circle_metrics(_with(NB06, "my_circle_metrics", "", "", needs=((NB06, "advance_and_transfer"),)))
+    assert selfcheck.zigzag_overshoots(_with(NB07, "my_overshoots", "", ""))
+
+
+def test_circle_metrics_over_a_swapped_advance_and_transfer_keep_their_point():
+    metrics = _with(NB06, "my_circle_metrics", "", "", needs=((NB06, "advance_and_transfer"),))
+    metrics.__globals__["advance_and_transfer"] = _with(NB06, "advance_and_transfer", *SWAPPED)
+    verdict = selfcheck.circle_metrics(metrics)
+    assert verdict.mistake == "carried" and "mistake of your advance_and_transfer" in verdict.message, verdict.message
 
 
 def _abs_eom_with_surge_without_mvr():
@@ -180,3 +195,11 @@ def test_vlcc_rhs_and_the_run_over_a_wrong_sway_rhs_keep_their_points():
     assert verdict.mistake == "carried" and "sway_rhs" in verdict.message, verdict.message
     assert not selfcheck.yaw_rate_after_1000_s(r_end * 1.01)  # its own model integrated wrong: no point
     assert not selfcheck.yaw_rate_after_1000_s(-0.25 * 1.01)
+
+
+def test_a_circle_metrics_mistake_is_named_under_a_wrong_advance_and_transfer_too():
+    _, (notebook, function, old, new, _, needs), words = MISTAKES["metrics: tactical diameter at 90 deg"]
+    metrics = _with(notebook, function, old, new, needs=needs)
+    metrics.__globals__["advance_and_transfer"] = _with(NB06, "advance_and_transfer", *SWAPPED)
+    verdict = selfcheck.circle_metrics(metrics)
+    assert not verdict and words in verdict.message and "advance_and_transfer is wrong as well" in verdict.message

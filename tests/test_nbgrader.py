@@ -74,7 +74,7 @@ ROUNDS = [
 # ... and the delegated submission carries the mistakes of the cells it leaves to the student: its
 # vlcc_rhs (which then calls the delegated abs_eom) and 06's and 07's other graded functions.
 DELEGATED_WITH = ("psi converted twice", "swapped outputs", "straight-line distance", "overshoot from zero",
-                  "first rudder to starboard")
+                  "first rudder to starboard", "metrics: tactical diameter at 90 deg", "overshoots in radians")
 NOTEBOOKS = {name: nb for name, nb in ((n, MISTAKES[n][1][0]) for n in MISTAKES) if nb in ASSIGNMENT}
 
 
@@ -200,7 +200,7 @@ def test_nbgrader_round_trip_scores_reference_full_mistakes_their_own_points_del
                 check_of[meta["grade_id"]] = CHECK_CALL.search(cell.source).group(1)
                 notebook_of[meta["grade_id"]] = path.name
     checks = sorted(check_of)
-    assert len(checks) == 2 + 7 + 5 + 4
+    assert len(checks) == 2 + 7 + 6 + 5
 
     # submission -> (answers, {notebook: the checks expected to score 0})
     submissions = {"full": (answers, {nb: set() for nb in ASSIGNMENT}),

@@ -229,7 +229,7 @@ def test_nbgrader_metadata_is_derived_from_the_markers():
     graded = [c for c in nb.cells if "nbgrader" in c.metadata]
     answers = [c for c in graded if c.metadata.nbgrader.solution]
     checks = [c for c in graded if c.metadata.nbgrader.grade]
-    assert len(answers) == 6 and len(checks) == 5 and points == 5
+    assert len(answers) == 6 and len(checks) == 6 and points == 6
     for cell in answers:
         assert BEGIN in cell.source and not cell.metadata.nbgrader.locked
         # the hint stays above the region, where nbgrader's own placeholder keeps it

@@ -25,7 +25,7 @@ from .. import abs_model, maneuvers
 from ..abs_model import accelerations, hull_forces, mass_matrix
 from ..maneuvers import straight_run
 from ..ship import DERIVATIVE_NAMES, modified, ship_or_default
-from .compare import CHECKED, FAILED, compare, compare_value, evaluate, same
+from .compare import CHECKED, FAILED, compare, compare_value, evaluate, numbers, same
 
 EQUATIONS = ("surge", "sway", "yaw")
 MISTAKES = {  # name -> what the verdict says (the equation it is found in is added)
@@ -197,14 +197,15 @@ def _own(student, names):
     return own if all(callable(f) for f in own) else None
 
 
-def with_reference_for(student, references, cases):
-    """Return student's outputs at cases with the notebook's functions named in references (name -> reference
-    function) replaced by the references while it runs: what the answer gives when what it calls is right."""
+def with_reference_for(student, references, cases, keys=None):
+    """Return student's outputs at cases (at keys, for a dict) with the notebook's functions named in references
+    (name -> reference function) replaced by the references while it runs: what the answer gives when what it
+    calls is right."""
     scope = student.__globals__
     saved = {name: scope[name] for name in references}
     try:
         scope.update(references)
-        return [np.asarray(student(*c), dtype=float).ravel() for c in cases]
+        return [np.asarray(numbers(student(*c), keys), dtype=float).ravel() for c in cases]
     finally:
         scope.update(saved)
 

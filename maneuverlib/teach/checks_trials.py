@@ -5,6 +5,7 @@ The references are the library's trials (:func:`~maneuverlib.maneuvers.circle_te
 :mod:`maneuverlib.teach.compare`'s.
 """
 import functools
+import inspect
 import math
 
 import numpy as np
@@ -13,7 +14,9 @@ from .. import criteria, geometry, maneuvers
 from ..maneuvers import circle_test, zigzag_test
 from ..ship import modified, ship_or_default
 from ..validate import InputError
-from .compare import compare, compare_value
+from .checks_abs import with_reference_for
+from .checks_drivers import CIRCLE_MARKS, reference_circle_run, reference_zigzag_run
+from .compare import compare, compare_value, same
 
 # ---------------------------------------------------------------- Exercise 6: the turning circle
 
@@ -134,6 +137,98 @@ def tactical_diameter(student):
                     describe=lambda c: f"the circle executed at {c[4]:g} s on an approach heading of {c[3][0]:.0f} deg")
 
 
+def reference_advance_and_transfer(x_e, y_e, psi_e, x_90, y_90):
+    """Return (advance, transfer) in m: the reference of the advance_and_transfer exercise."""
+    advance, across = geometry.along_across(x_e, y_e, psi_e, x_90, y_90)
+    return advance, abs(across)
+
+
+# The same reference as code for the hidden test (which imports nothing of the library): geometry's formula.
+_INLINE_ADVANCE_AND_TRANSFER = inspect.getsource(geometry.along_across) + (
+    "\n\ndef advance_and_transfer(x_e, y_e, psi_e, x_90, y_90):\n"
+    "    advance, across = along_across(x_e, y_e, psi_e, x_90, y_90)\n"
+    "    return advance, abs(across)\n")
+CIRCLE_METRICS = ("advance_m", "transfer_m", "tactical_diameter_m")
+
+
+@functools.cache
+def _circle_marks():
+    """Return the test marks of the circle-metrics check: port and starboard circles, and the port circle
+    approached on a heading of 40 deg from a point 500 m north, 300 m east (one-tuples of marks)."""
+    port, starboard = reference_circle_run(rudder_deg=35.0), reference_circle_run(rudder_deg=-35.0)
+    c, s_ = math.cos(math.radians(40)), math.sin(math.radians(40))
+    turned = {}
+    for name, (t, state) in port.items():
+        state = np.array(state, dtype=float)
+        x, y = state[3], state[4]
+        state[3], state[4], state[5] = 500.0 + x * c - y * s_, 300.0 + x * s_ + y * c, state[5] + math.radians(40)
+        turned[name] = (t, state)
+    return tuple((m,) for m in (port, starboard, turned))
+
+
+def _metrics_from(marks, at, kind=""):
+    """Return the circle metrics of marks from the advance_and_transfer at, or as a usual mistake kind makes them."""
+    (_, e), (_, s90), (_, s180) = (marks[n] for n in CIRCLE_MARKS)
+    x_e, y_e, psi_e = (0.0, 0.0, e[5]) if kind == "origin" else (e[3], e[4], e[5])
+    advance, transfer = at(x_e, y_e, psi_e, s90[3], s90[4])
+    along_180, tactical = at(x_e, y_e, psi_e, s180[3], s180[4])
+    if kind == "swapped":
+        advance, transfer = transfer, advance
+    elif kind == "at_90":
+        tactical = transfer
+    elif kind == "along":
+        tactical = abs(along_180)
+    elif kind == "straight":
+        tactical = math.hypot(along_180, tactical)
+    return {"advance_m": advance, "transfer_m": transfer, "tactical_diameter_m": tactical}
+
+
+def circle_metrics(student):
+    """Check a student's my_circle_metrics(marks) -> {advance_m, transfer_m, tactical_diameter_m} in m."""
+    cases = list(_circle_marks())
+
+    mistakes = [(text, functools.partial(_metrics_from, at=reference_advance_and_transfer, kind=kind))
+                for kind, text in (
+        ("at_90", "the tactical diameter read at the 90 deg mark: it is the distance across the approach heading "
+                  "at the 180 deg mark"),
+        ("swapped", "advance and transfer swapped: the advance is along the approach heading, the transfer across"),
+        ("along", "the tactical diameter along the approach heading: it is measured across it"),
+        ("straight", "a straight-line distance to the 180 deg mark: the tactical diameter is its part across the "
+                     "approach heading"),
+        ("origin", "the distances measured from the origin, not from the position at rudder execute"))]
+
+    def reference(marks):
+        return _metrics_from(marks, reference_advance_and_transfer)
+
+    def carry(got, expected):
+        # Error carried forward: right with the reference advance_and_transfer in place of the student's.
+        own = getattr(student, "__globals__", {}).get("advance_and_transfer")
+        if not callable(own):
+            return ""
+        with_reference = with_reference_for(student, {"advance_and_transfer": reference_advance_and_transfer}, cases,
+                                            CIRCLE_METRICS)
+        if not same(with_reference, expected, 1e-6, 1e-6):
+            return ""
+        return ("your metrics are read right; they carry the mistake of your advance_and_transfer (its check above "
+                "names it) - fix advance_and_transfer and run the cells from there again")
+
+    def diagnose(got):
+        # Its own mistake under a wrong advance_and_transfer: named as if that were right.
+        with_reference = with_reference_for(student, {"advance_and_transfer": reference_advance_and_transfer}, cases,
+                                            CIRCLE_METRICS)
+        for description, wrong in mistakes:
+            wrong_out = [np.asarray(list(wrong(*c).values()), dtype=float) for c in cases]
+            if same(with_reference, wrong_out, 1e-6, 1e-6):
+                return f"{description} (your advance_and_transfer is wrong as well: its check names how)"
+        return ""
+
+    carry.spec = ("inline", ("advance_and_transfer",), _INLINE_ADVANCE_AND_TRANSFER)
+    return compare("my_circle_metrics", student, reference, cases, mistakes, rtol=1e-6, atol=1e-6,
+                   modules=(geometry, maneuvers), carry=carry, keys=CIRCLE_METRICS, diagnose=diagnose,
+                   describe=lambda c: f"the circle executed at {c[0]['execute'][0]:g} s with the 180 deg mark at "
+                                      f"{c[0]['turned_180'][0]:.0f} s")
+
+
 def tactical_diameter_at_20_deg(value_l):
     """Check the tactical diameter of the 20 deg port circle in ship lengths (Exercise 6, things to try)."""
     ship = ship_or_default(None)
@@ -228,6 +323,40 @@ def overshoots(student):
                    modules=(geometry, maneuvers),
                     rtol=1e-4, atol=0.01,
                     describe=lambda c: f"the {c[1]:g}/{c[1]:g} record starting at heading {c[0][0]:.0f} deg")
+
+
+@functools.cache
+def _zigzag_marks_cases():
+    """Return the test cases of the overshoots-from-marks check: (marks, check heading in deg) tuples."""
+    return ((reference_zigzag_run(rudder_deg=10.0, heading_deg=10.0, reversals=2), 10.0),
+            (reference_zigzag_run(rudder_deg=20.0, heading_deg=20.0, reversals=2), 20.0),
+            (reference_zigzag_run(rudder_deg=10.0, heading_deg=10.0, reversals=4), 10.0))
+
+
+def _overshoots_from_marks(marks, heading_deg, kind=""):
+    """Return the overshoots (deg) of a zig-zag's marks (psi0 = 0), or as a usual mistake kind makes them."""
+    extremes = [marks[f"extreme_{k}"][1][5] for k in range(1, sum(n.startswith("extreme_") for n in marks) + 1)]
+    if kind == "radians":
+        return [abs(psi) - heading_deg for psi in extremes]
+    degrees = [math.degrees(psi) for psi in extremes]
+    if kind == "extremes":
+        return [abs(d) for d in degrees]
+    if kind == "signed":
+        return [d - math.copysign(heading_deg, d) for d in degrees]
+    found = geometry.overshoot_angles(extremes, 0.0, math.radians(heading_deg))
+    return found[:1] if kind == "first" else found
+
+
+def zigzag_overshoots(student):
+    """Check a student's my_overshoots(marks, heading_deg) -> [deg], one per reversal, from a zig-zag's marks."""
+    mistakes = [(text, functools.partial(_overshoots_from_marks, kind=kind)) for kind, text in (
+        ("radians", "the heading in radians: the marks' psi is in rad, convert it with math.degrees"),
+        ("extremes", "the extreme headings themselves: the overshoot is how far they lie beyond the check heading"),
+        ("signed", "signed overshoots: an overshoot is a positive angle on either side"),
+        ("first", "only the first overshoot: the function returns one per reversal"))]
+    return compare("my_overshoots", student, _overshoots_from_marks, list(_zigzag_marks_cases()), mistakes,
+                   rtol=1e-6, atol=1e-6, modules=(geometry, maneuvers),
+                   describe=lambda c: f"the {c[1]:g}/{c[1]:g} zig-zag with {len(c[0]) // 2} reversals")
 
 
 def first_overshoot_stable_ship(value_deg):

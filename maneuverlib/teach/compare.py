@@ -182,9 +182,31 @@ def delegation_message(name, target):
 
 # ---------------------------------------------------------------- comparing functions
 
+def numbers(output, keys=None):
+    """Return an answer's output as numbers: with keys, the values of the dict it must be at those keys."""
+    if keys is None:
+        return output
+    if not isinstance(output, dict):
+        raise TypeError(f"it returns a {type(output).__name__}; return a dict with the keys {', '.join(keys)}")
+    missing = [k for k in keys if k not in output]
+    if missing:
+        raise TypeError(f"the dict it returns has no key {', '.join(missing)} (it has {', '.join(map(str, output))})")
+    return [output[k] for k in keys]
+
+
 def evaluate(func, cases):
     """Return the list of outputs of func at the cases, as flat float arrays."""
     return [np.asarray(func(*args), dtype=float).ravel() for args in cases]
+
+
+def keyed(func, keys):
+    """Return func with its output (a dict) read at keys (func itself if keys is None)."""
+    if keys is None:
+        return func
+
+    def values(*args):
+        return numbers(func(*args), keys)
+    return values
 
 
 def same(a, b, rtol, atol):
@@ -262,28 +284,31 @@ def ignores_message(name, labels):
 
 
 def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, describe=None, modules=(),
-            diagnose=None, carry=None):
+            diagnose=None, carry=None, keys=None):
     """Run student and reference at cases; recognise a mistake or an ignored parameter; return a CheckResult.
 
     ``modules`` hold the reference: an answer reaching into them is a delegation. ``diagnose(got)``
     may name the mistakes of a wrong answer part by part (a message, or '' to go on). ``carry(got,
     expected)`` may accept a wrong answer whose own part is right and whose error comes from an exercise
     it calls (a message for :func:`carried`, or ''); ``carry.spec`` is what the hidden test stores for it.
+    With ``keys`` the answers return dicts, compared at those keys.
     """
     if not callable(student):
         return failed(name, f"{name}: expected a function, got {type(student).__name__} {student!r:.60}.")
     target = delegation(student, modules)
     if target:
         return failed(name, delegation_message(name, target), mistake="delegation")
+    answer, reference = keyed(student, keys), keyed(reference, keys)
+    mistakes = [(description, keyed(wrong, keys)) for description, wrong in mistakes]
+    expected = evaluate(reference, cases)
+    RECORD[name] = ("function", cases, expected, rtol, atol, prefixes(modules), getattr(carry, "spec", None), keys)
     try:
-        got = evaluate(student, cases)
+        got = evaluate(answer, cases)
     except NotImplementedError as error:
         return failed(name, blank_message(name, student, error), mistake="blank")
     except Exception as error:  # a student's bug: report it readably
         return failed(name, f"{name}: calling your function raised {type(error).__name__}: {error}")
     CHECKED[name] = student
-    expected = evaluate(reference, cases)
-    RECORD[name] = ("function", cases, expected, rtol, atol, prefixes(modules), getattr(carry, "spec", None))
     bad = [k for k, (a, b) in enumerate(zip(got, expected)) if not same([a], [b], rtol, atol)]
     if not bad:
         return passed(name, f"{name}: matches the reference at all {len(cases)} test states. Well done!", student)
@@ -308,7 +333,7 @@ def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, des
             found = ""
         if found:
             return failed(name, f"{name}: looks like {found}.", mistake=found)
-    labels = ignored(student, reference, cases, expected, got, rtol, atol)
+    labels = ignored(answer, reference, cases, expected, got, rtol, atol)
     if labels:
         return failed(name, ignores_message(name, labels), mistake="ignores " + ", ".join(labels))
     k = bad[0]

@@ -37,7 +37,7 @@ def _blob(value):
 
 def _helpers():
     """Return the source of the delegation test, copied from the engine into the hidden cell."""
-    return "\n".join(inspect.getsource(f) for f in (compare.filled, compare.library_names))
+    return "\n".join(inspect.getsource(f) for f in (compare.filled, compare.library_names, compare.numbers))
 
 
 def hidden_test(name, argument):
@@ -67,16 +67,19 @@ def hidden_test(name, argument):
         return "\n".join(["### BEGIN HIDDEN TESTS", *head, *body, "### END HIDDEN TESTS"])
     helpers = _helpers().splitlines()
     if kind == "function":
-        cases, expected, rtol, atol, prefixes, carry = data
+        cases, expected, rtol, atol, prefixes, carry, keys = data
         carried = carry[-1] if carry else None
         agree = (f"all(g.shape == e.shape and np.allclose(g, e, rtol={rtol!r}, atol={atol!r}) "
                  "for g, e in zip({}, _expected))")
         body = [f"_cases, _expected, _carry = pickle.loads(base64.b64decode({_blob((cases, expected, carried))!r}))",
                 f"_target = next(library_names({argument}, {prefixes!r}, set()), '')",
                 refused,
-                f"_got = [np.asarray({argument}(*c), dtype=float).ravel() for c in _cases]",
-                f"_ok = len(_got) == len(_expected) and {agree.format('_got')}",
-                *_carried_function(carry, argument, agree),
+                "try:",
+                f"    _got = [np.asarray(numbers({argument}(*c), {keys!r}), dtype=float).ravel() for c in _cases]",
+                f"    _ok = len(_got) == len(_expected) and {agree.format('_got')}",
+                "except Exception:  # an answer that raises, or returns another shape, differs",
+                "    _ok = False",
+                *_carried_function(carry, argument, agree, keys),
                 f"assert _ok, {differs}"]
     else:  # a driver: its marks at the stored calls
         ship, calls, expected, names, atol, prefixes = data
@@ -91,27 +94,35 @@ def hidden_test(name, argument):
     return "\n".join(["### BEGIN HIDDEN TESTS", *head, *helpers, *body, "### END HIDDEN TESTS"])
 
 
-def _carried_function(carry, argument, agree):
+def _carried_function(carry, argument, agree, keys):
     """Return the hidden-test lines that accept an error carried forward from the exercises a function calls.
 
     ("substitute", names, values): with the notebook's functions names replaced, while the answer runs
     at the stored case k, by ones returning the stored reference values[k][i], the answer must give the
-    stored reference - abs_eom over the right-hand sides, vlcc_rhs over abs_eom. An answer that does not
-    call them, or calls them wrongly, gains nothing; the notebook's own functions are put back.
+    stored reference - abs_eom over the right-hand sides, vlcc_rhs over abs_eom. ("inline", names,
+    source): the same with the functions source defines (a function called more than once a case, as
+    advance_and_transfer by the circle metrics). An answer that does not call them, or calls them
+    wrongly, gains nothing; the notebook's own functions are put back.
     """
     if not carry:
         return []
-    _, names, _ = carry
+    kind, names, _ = carry
+    if kind == "inline":  # the references' own code, written into the hidden test (they take any argument)
+        substitute = ["        _inline = {'math': math, 'np': np}",
+                      "        exec(_carry, _inline)",
+                      "        globals().update({_n: _inline[_n] for _n in _names})"]
+    else:  # "substitute": the stored reference value of each function at each case
+        substitute = ["        for _i, _n in enumerate(_names):",
+                      "            globals()[_n] = (lambda i: lambda *args, **kwargs: _carry[_case[0]][i])(_i)"]
     return ["if not _ok:  # error carried forward: the answer with the reference in place of what it calls",
             f"    _names, _case = {list(names)!r}, [0]",
             "    _saved = {n: globals()[n] for n in _names if n in globals()}",
             "    try:",
-            "        for _i, _n in enumerate(_names):",
-            "            globals()[_n] = (lambda i: lambda *args, **kwargs: _carry[_case[0]][i])(_i)",
+            *substitute,
             "        _alternative = []",
             "        for _k, _c in enumerate(_cases):",
             "            _case[0] = _k",
-            f"            _alternative.append(np.asarray({argument}(*_c), dtype=float).ravel())",
+            f"            _alternative.append(np.asarray(numbers({argument}(*_c), {keys!r}), dtype=float).ravel())",
             f"        _ok = len(_alternative) == len(_expected) and {agree.format('_alternative')}",
             "    except Exception:",
             "        _ok = False",
@@ -145,7 +156,8 @@ def _takes_function(check):
 def _recorded_name(check):
     """Return the exercise name under which check records (the name its verdicts start with)."""
     return {"circle_run": "my_circle_test", "zigzag_run": "my_zigzag_test", "is_steady_check": "is_steady",
-            "heading_pid_check": "heading_pid"}.get(check.__name__, check.__name__)
+            "heading_pid_check": "heading_pid", "circle_metrics": "my_circle_metrics",
+            "zigzag_overshoots": "my_overshoots"}.get(check.__name__, check.__name__)
 
 
 def with_hidden_test(source):

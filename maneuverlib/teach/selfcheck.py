@@ -38,6 +38,7 @@ from .checks_drivers import circle_run, reference_circle_run, reference_zigzag_r
 from .checks_records import record_turning
 from .checks_trials import (
                          advance_and_transfer,
+                         circle_metrics,
                          first_overshoot_limit,
                          first_overshoot_stable_ship,
                          overshoots,
@@ -46,6 +47,7 @@ from .checks_trials import (
                          tactical_diameter_at_20_deg,
                          turning_distances,
                          zigzag_extremes,
+                         zigzag_overshoots,
 )
 from .compare import PLACEHOLDER, CheckResult, own_or_reference
 from .guard import install_cell_guard
@@ -57,8 +59,9 @@ CHECKS = {
     "03": [stability_index, stability_with_weaker_nv],
     "04": [surge_rhs, sway_rhs, yaw_rhs, abs_eom, vlcc_rhs, yaw_rate_after_1000_s, yaw_rate_with_half_nv],
     "05": [path_drag, path_drag_ratio, penalty_at_10_kn],
-    "06": [advance_and_transfer, tactical_diameter, rudder_rate, circle_run, tactical_diameter_at_20_deg],
-    "07": [first_overshoot_limit, overshoots, zigzag_run, first_overshoot_stable_ship],
+    "06": [advance_and_transfer, tactical_diameter, rudder_rate, circle_run, circle_metrics,
+           tactical_diameter_at_20_deg],
+    "07": [first_overshoot_limit, overshoots, zigzag_run, zigzag_overshoots, first_overshoot_stable_ship],
     "08": [is_steady_check],
     "09": [heading_pid_check],
     "m1": [record_turning],
