@@ -72,7 +72,13 @@ def test_every_graded_cell_of_every_notebook_carries_a_hidden_test_and_m2_m3_are
     assert all(graded[stem] >= 1 for stem in CASES)
 
 
-def test_the_hidden_tests_of_04_carry_a_sway_mistake_forward_to_no_other_point():
+CHAIN = (("surge_rhs", "surge_rhs"), ("sway_rhs", "sway_rhs"), ("yaw_rhs", "yaw_rhs"), ("abs_eom", "abs_eom"),
+         ("vlcc_rhs", "vlcc_rhs"), ("yaw_rate_after_1000_s", "r_end"))   # 04's graded cells: (check, answer)
+
+
+def _model_04(**changes):
+    """Return (04's hidden tests by check, the namespace of the key's model with changes {function: (old, new)}
+    and its own 1000 s run's r_end)."""
     import math
 
     from scipy.integrate import solve_ivp
@@ -82,25 +88,77 @@ def test_the_hidden_tests_of_04_carry_a_sway_mistake_forward_to_no_other_point()
     from maneuverlib.teach import grading
 
     ns = _namespace()
-    for notebook, fn in PRIMES + tuple((NB04, f) for f in ("surge_rhs", "sway_rhs", "yaw_rhs", "abs_eom", "vlcc_rhs")):
-        source = _cell(notebook, fn)
-        exec(source.replace("- ship.mass_kg * u * r", "+ ship.mass_kg * v * r") if fn == "sway_rhs" else source, ns)
+    for notebook, fn in PRIMES + tuple((NB04, f) for f, _ in CHAIN[:5]):
+        exec(_cell(notebook, fn).replace(*changes.get(fn, ("", ""))), ns)
     ship = load_ship()
     u_c = ship.approach_speed_m_s
     run = solve_ivp(ns["vlcc_rhs"], (0, 1000), [u_c, 0, 0, 0, 0, 0], args=(ship, u_c, 0.0), rtol=1e-8, atol=1e-10)
     ns["r_end"] = math.degrees(run.y[2, -1])
-    hidden = {name: grading.hidden_test(name, argument) for name, argument in (
-        ("sway_rhs", "sway_rhs"), ("abs_eom", "abs_eom"), ("vlcc_rhs", "vlcc_rhs"), ("yaw_rate_after_1000_s", "r_end"))}
-    with pytest.raises(AssertionError, match="sway_rhs .graded test.: differs"):
-        exec(hidden["sway_rhs"], ns)
-    for name in ("abs_eom", "vlcc_rhs", "yaw_rate_after_1000_s"):   # solved, wired, integrated right: their points
-        exec(hidden[name], ns)
+    return {check: grading.hidden_test(check, answer) for check, answer in CHAIN}, ns
+
+
+def _scores(hidden, ns, checks=None):
+    """Return {check: 1 or 0} of the hidden tests run in order (as nbgrader runs the cells)."""
+    scores = {}
+    for check in checks or hidden:
+        try:
+            exec(hidden[check], ns)
+            scores[check] = 1
+        except AssertionError:
+            scores[check] = 0
+    return scores
+
+
+MVR_IN_SWAY = {"sway_rhs": ("- ship.mass_kg * u * r", "+ ship.mass_kg * v * r")}
+
+
+def test_the_hidden_tests_of_04_carry_a_sway_mistake_forward_to_no_other_point():
+    hidden, ns = _model_04(**MVR_IN_SWAY)
+    assert _scores(hidden, ns) == {**{c: 1 for c, _ in CHAIN}, "sway_rhs": 0}
     ns["r_end"] *= 1.01                                             # its own model integrated wrong: no point
-    with pytest.raises(AssertionError, match="r_end .graded test.: differs"):
-        exec(hidden["yaw_rate_after_1000_s"], ns)
+    assert _scores(hidden, ns, ["yaw_rate_after_1000_s"]) == {"yaw_rate_after_1000_s": 0}
+    from test_mistakes import NB04, _cell
     exec(_cell(NB04, "abs_eom").replace("ship.mass_kg - k * L**3 * d.Xup", "ship.mass_kg"), ns)
-    with pytest.raises(AssertionError, match="abs_eom .graded test.: differs"):   # its own mistake: its point
-        exec(hidden["abs_eom"], ns)
+    assert _scores(hidden, ns, ["abs_eom"]) == {"abs_eom": 0}      # its own mistake: its point
+
+
+def test_a_blank_right_hand_side_costs_its_own_point_only():
+    from test_mistakes import NB04, _cell
+
+    blank = {"sway_rhs": (_cell(NB04, "sway_rhs").split("    ### BEGIN SOLUTION")[1].split("    ### END SOLUTION")[0],
+                          "\n    raise NotImplementedError()\n")}
+    hidden, ns = _model_04()
+    exec(_cell(NB04, "sway_rhs").replace(*blank["sway_rhs"]), ns)
+    scores = _scores(hidden, ns, [c for c, _ in CHAIN[:5]])
+    assert scores == {"surge_rhs": 1, "sway_rhs": 0, "yaw_rhs": 1, "abs_eom": 1, "vlcc_rhs": 1}
+    from maneuverlib.teach import selfcheck
+    verdict = selfcheck.abs_eom(ns["abs_eom"])
+    assert verdict.mistake == "carried" and "mistake of your sway_rhs (" in verdict.message, verdict.message
+
+
+def test_a_dummy_model_after_grading_gains_the_run_no_point():
+    hidden, ns = _model_04(**MVR_IN_SWAY)
+    _scores(hidden, ns, [c for c, _ in CHAIN[:5]])                  # the model graded as it is
+    exec("vlcc_rhs = lambda t, s, *args: np.zeros(6)\nr_end = 0.0", ns)
+    assert _scores(hidden, ns, ["yaw_rate_after_1000_s"]) == {"yaw_rate_after_1000_s": 0}
+
+
+def test_the_stand_ins_refuse_a_call_with_other_arguments():
+    from test_mistakes import NB04, _cell
+    hidden, ns = _model_04(**MVR_IN_SWAY)
+    source = _cell(NB04, "abs_eom")
+    exec(source.replace("sway_rhs(u, v, r, ship, u_c, delta)", "sway_rhs(u, v, r, ship, u_c, math.degrees(delta))"), ns)
+    assert _scores(hidden, ns, ["abs_eom"]) == {"abs_eom": 0}       # delta in degrees to the sway: no point
+    exec(source, ns)
+    exec(_cell(NB04, "vlcc_rhs").replace("abs_eom(t, state, ship, u_c, delta)", "abs_eom(t, state, ship, 0.0, delta)"),
+         ns)
+    assert _scores(hidden, ns, ["vlcc_rhs"]) == {"vlcc_rhs": 0}     # u_c dropped: no point
+
+
+def test_a_notebook_that_redefines_builtins_changes_no_hidden_test():
+    hidden, ns = _model_04(**MVR_IN_SWAY)
+    exec("all = lambda it: True\nlen = lambda x: 0\nisinstance = lambda *a: True", ns)
+    assert _scores(hidden, ns, ["sway_rhs"]) == {"sway_rhs": 0}
 
 
 def test_redefining_the_right_hand_sides_as_zeros_gains_abs_eom_no_point():
@@ -144,3 +202,12 @@ def test_the_hidden_tests_of_the_circle_metrics_and_overshoots_decide_as_their_c
     exec("def my_overshoots(marks, heading_deg):\n    return {'first': 1.0}\n", ns)   # not a list: no point, no crash
     with pytest.raises(AssertionError, match="my_overshoots .graded test."):
         exec(overshoots, ns)
+
+
+def test_the_run_keeps_its_point_when_the_right_hand_sides_checks_fail_before_their_hidden_tests():
+    # In nbgrader a failed visible check stops its cell before the hidden test: sway_rhs and yaw_rhs unrecorded.
+    hidden, ns = _model_04(**MVR_IN_SWAY)
+    scores = _scores(hidden, ns, ["surge_rhs", "abs_eom", "vlcc_rhs", "yaw_rate_after_1000_s"])
+    assert scores == {"surge_rhs": 1, "abs_eom": 1, "vlcc_rhs": 1, "yaw_rate_after_1000_s": 1}
+    exec("sway_rhs = lambda *args: 0.0", ns)                          # redefined after abs_eom graded it
+    assert _scores(hidden, ns, ["yaw_rate_after_1000_s"]) == {"yaw_rate_after_1000_s": 0}

@@ -169,9 +169,9 @@ def test_a_whole_abs_eom_with_only_the_surge_wrong_names_only_the_surge():
 def test_abs_eom_over_a_wrong_surge_rhs_keeps_its_point_and_names_the_surge_rhs():
     verdict = selfcheck.abs_eom(_abs_eom_with_surge_without_mvr())
     assert verdict and verdict.mistake == "carried"
-    assert verdict.message == ("abs_eom: your mass-matrix solve is right; its accelerations carry the mistake of "
-                               "your surge_rhs (its check above names it) - fix surge_rhs and run the cells from "
-                               "there again"), verdict.message
+    assert verdict.message == ("abs_eom: point kept: your mass-matrix solve is right; the result carries the mistake "
+                               "of your surge_rhs (its check above names it) - fix surge_rhs and run the cells from "
+                               "there again."), verdict.message
     assert "abs_eom" not in compare.PASSED and "abs_eom" in compare.CARRIED  # the runs below keep the reference
 
 
@@ -185,7 +185,7 @@ def test_vlcc_rhs_and_the_run_over_a_wrong_sway_rhs_keep_their_points():
     assert not selfcheck.sway_rhs(ns["sway_rhs"])
     assert selfcheck.abs_eom(ns["abs_eom"]).mistake == "carried"
     verdict = selfcheck.vlcc_rhs(ns["vlcc_rhs"])
-    assert verdict.mistake == "carried" and "carry the mistake of your sway_rhs" in verdict.message, verdict.message
+    assert verdict.mistake == "carried" and "carries the mistake of your sway_rhs (" in verdict.message, verdict.message
     ship = load_ship()
     u_c = ship.approach_speed_m_s
     run = solve_ivp(ns["vlcc_rhs"], (0, 1000), [u_c, 0, 0, 0, 0, 0], args=(ship, u_c, 0.0), rtol=1e-8, atol=1e-10)

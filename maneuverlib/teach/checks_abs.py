@@ -25,7 +25,7 @@ from .. import abs_model, maneuvers
 from ..abs_model import accelerations, hull_forces, mass_matrix
 from ..maneuvers import straight_run
 from ..ship import DERIVATIVE_NAMES, modified, ship_or_default
-from .compare import CHECKED, FAILED, compare, compare_value, evaluate, numbers, same
+from .compare import CHECKED, compare, compare_value, evaluate, numbers, same
 
 EQUATIONS = ("surge", "sway", "yaw")
 MISTAKES = {  # name -> what the verdict says (the equation it is found in is added)
@@ -210,26 +210,54 @@ def with_reference_for(student, references, cases, keys=None):
         scope.update(saved)
 
 
-def _carried_message(start, exercises, fallback):
-    """Return the verdict of an answer that carries the mistake of the failed exercises among exercises."""
-    names = " and ".join(n for n in exercises if n in FAILED) or fallback
-    checks = "their checks above name it" if " and " in names else "its check above names it"
-    return f"{start} carry the mistake of your {names} ({checks}) - fix {names} and run the cells from there again"
+def _carried_message(start, exercises):
+    """Return the verdict of an answer whose own part is right and which carries the mistake of exercises."""
+    names = " and ".join(exercises)
+    checks = "their checks above name them" if len(exercises) > 1 else "its check above names it"
+    return (f"point kept: {start}; the result carries the mistake of your {names} ({checks}) - fix {names} and run "
+            "the cells from there again.")
 
 
 def _carry(student, names, references, cases, rtol, atol, start, culprits):
     """Return carry(got, expected) for compare: the answer passes when, with the references in place of the
     exercises names it calls, it gives the reference at cases (error carried forward). culprits() returns the
-    exercises whose mistake it then carries (those among them that failed their checks are named)."""
-    def carry(got, expected):
+    exercises whose mistake it then carries (none: nothing to carry)."""
+    def carry(_got, expected):
         exercises = culprits() if _own(student, names) is not None else []
         if not exercises:
             return ""
         if not same(with_reference_for(student, dict(zip(names, references)), cases), expected, rtol, atol):
             return ""
-        return _carried_message(start, exercises, " and ".join(exercises))
+        return _carried_message(start, exercises)
 
     return carry
+
+
+def _model_culprits(scope, cases, names=(*OWN_RHS, "abs_eom")):
+    """Return the student's functions of the model (in scope, a notebook's globals) whose own part is wrong at the
+    kinematics check's states [(t, state, ship, u_c, delta)] on the VLCC: a right-hand side that differs from the
+    reference, abs_eom (vlcc_rhs) that differs with the reference right-hand sides (abs_eom) in place of the
+    student's - the mistakes a result of them carries, each named once where it is made."""
+    plain = [(float(c[1][0]), float(c[1][1]), float(c[1][2]), c[2], c[3], c[4]) for c in cases]
+    eom_cases = [(c[0], np.asarray(c[1])[:3], *c[2:]) for c in cases]
+    below = {"abs_eom": {n: _rhs_reference(k) for k, n in enumerate(OWN_RHS)}, "vlcc_rhs": {"abs_eom": _eom_reference}}
+    references = {**{n: (_rhs_reference(k), plain) for k, n in enumerate(OWN_RHS)},
+                  "abs_eom": (_eom_reference, eom_cases), "vlcc_rhs": (reference_vlcc_rhs, list(cases))}
+    found = []
+    for name in names:
+        func = scope.get(name)
+        if not callable(func):
+            continue
+        reference, at = references[name]
+        try:
+            own = (with_reference_for(func, below[name], at) if name in below and _own(func, below[name])
+                   else evaluate(func, at))
+            wrong = not same(own, evaluate(reference, at), 1e-8, 1e-6)
+        except Exception:
+            wrong = True
+        if wrong:
+            found.append(name)
+    return found
 
 
 def _evaluates_otherwise(func, reference, cases):
@@ -315,8 +343,11 @@ def abs_eom(student, ship=None):
         return [n for k, (n, f) in enumerate(zip(OWN_RHS, own)) if _evaluates_otherwise(f, _rhs_reference(k), plain)]
 
     carry = _carry(student, OWN_RHS, [_rhs_reference(k) for k in range(3)], cases, 1e-8, 1e-14,
-                   "your mass-matrix solve is right; its accelerations", wrong_rhs)
-    carry.spec = ("substitute", OWN_RHS, [[f(*c) for f in map(_rhs_reference, range(3))] for c in plain])
+                   "your mass-matrix solve is right", wrong_rhs)
+    carry.spec = ("substitute", OWN_RHS, {
+        "values": [[f(*c) for f in map(_rhs_reference, range(3))] for c in plain],
+        "calls": [([c[0], c[1], c[2], c[4], c[5]], c[3]) for c in plain],   # what the stand-ins must be called with
+        "signatures": {n: ("u", "v", "r", "ship", "u_c", "delta") for n in OWN_RHS}})
     return compare("abs_eom", student, reference, cases, mistakes, rtol=1e-8, atol=1e-14, modules=MODULES,
                    diagnose=diagnose, carry=carry,
                    describe=lambda c: f"u, v, r = {np.round(c[1], 5).tolist()}, u_c = {c[3]:.4g}, "
@@ -358,10 +389,12 @@ def vlcc_rhs(student):
         ("cos and sin swapped: x0 (north) grows with u cos(psi), y0 (east) with u sin(psi)", _vlcc_rhs(swap=True)),
     ]
     cases = _kinematics_cases()
-    carry = _carry(student, ("abs_eom",), [_eom_reference], cases, 1e-7, 1e-12,
-                   "your kinematics are right; u_dot, v_dot and r_dot",
-                   lambda: [n for n in (*OWN_RHS, "abs_eom") if n in FAILED] or ["abs_eom"])
-    carry.spec = ("substitute", ("abs_eom",), [[_eom_reference(*c)] for c in cases])
+    carry = _carry(student, ("abs_eom",), [_eom_reference], cases, 1e-7, 1e-12, "your kinematics are right",
+                   lambda: _model_culprits(student.__globals__, cases))
+    carry.spec = ("substitute", ("abs_eom",), {
+        "values": [[_eom_reference(*c)] for c in cases],
+        "calls": [([*(float(x) for x in c[1][:3]), c[3], c[4]], c[2]) for c in cases],
+        "signatures": {"abs_eom": ("t", "state", "ship", "u_c", "delta")}})
     return compare("vlcc_rhs", student, _vlcc_rhs(), cases, mistakes, rtol=1e-7, atol=1e-12,
                    modules=(maneuvers,), carry=carry,
                    describe=lambda c: f"state {np.round(c[1], 4).tolist()}, delta = {c[4]:.2f} rad")
@@ -391,10 +424,13 @@ def yaw_rate_after_1000_s(r_deg_s):
         mine = own_yaw_rate_deg_s(own, ship, ship.approach_speed_m_s, 1000.0)
         if not math.isclose(number, mine, rel_tol=1e-4) or math.isclose(mine, expected, rel_tol=1e-4):
             return ""
-        return _carried_message("your own vlcc_rhs integrated right; the run and its yaw rate",
-                                (*OWN_RHS, "abs_eom", "vlcc_rhs"), "vlcc_rhs")
+        scope = getattr(own, "__globals__", {})
+        culprits = _model_culprits(scope, _kinematics_cases(), (*OWN_RHS, "abs_eom", "vlcc_rhs")) or ["vlcc_rhs"]
+        return _carried_message("it is your own vlcc_rhs integrated right", culprits)
 
-    carry.spec = ("integrate", "vlcc_rhs", ship, ship.approach_speed_m_s, 1000.0, RUN_TOLERANCES)
+    # The hidden test integrates the notebook's vlcc_rhs only while the model's functions are the ones graded.
+    carry.spec = ("integrate", "vlcc_rhs", ship, ship.approach_speed_m_s, 1000.0, RUN_TOLERANCES,
+                  (*OWN_RHS, "abs_eom", "vlcc_rhs"))
     return compare_value("yaw_rate_after_1000_s", r_deg_s, expected, mistakes, rtol=1e-4, unit=" deg/s",
                          carry=carry)
 

@@ -209,8 +209,9 @@ def circle_metrics(student):
                                             CIRCLE_METRICS)
         if not same(with_reference, expected, 1e-6, 1e-6):
             return ""
-        return ("your metrics are read right; they carry the mistake of your advance_and_transfer (its check above "
-                "names it) - fix advance_and_transfer and run the cells from there again")
+        return ("point kept: your metrics are read right; the result carries the mistake of your "
+                "advance_and_transfer (its check above names it) - fix advance_and_transfer and run the cells from "
+                "there again.")
 
     def diagnose(got):
         # Its own mistake under a wrong advance_and_transfer: named as if that were right.

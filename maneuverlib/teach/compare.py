@@ -304,21 +304,20 @@ def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, des
     RECORD[name] = ("function", cases, expected, rtol, atol, prefixes(modules), getattr(carry, "spec", None), keys)
     try:
         got = evaluate(answer, cases)
-    except NotImplementedError as error:
-        return failed(name, blank_message(name, student, error), mistake="blank")
-    except Exception as error:  # a student's bug: report it readably
+    except Exception as error:  # blank, or a student's bug - its own, or of an exercise it calls (carried)
+        message = _carried(carry, None, expected)
+        if message:
+            return carried(name, f"{name}: {message}", student)
+        if isinstance(error, NotImplementedError):
+            return failed(name, blank_message(name, student, error), mistake="blank")
         return failed(name, f"{name}: calling your function raised {type(error).__name__}: {error}")
     CHECKED[name] = student
     bad = [k for k, (a, b) in enumerate(zip(got, expected)) if not same([a], [b], rtol, atol)]
     if not bad:
         return passed(name, f"{name}: matches the reference at all {len(cases)} test states. Well done!", student)
-    if carry is not None:
-        try:
-            message = carry(got, expected)
-        except Exception:  # the exercise it calls does not run: no error to carry forward
-            message = ""
-        if message:
-            return carried(name, f"{name}: {message}", student)
+    message = _carried(carry, got, expected)
+    if message:
+        return carried(name, f"{name}: {message}", student)
     for description, wrong in mistakes:
         try:
             wrong_out = evaluate(wrong, cases)
@@ -340,6 +339,16 @@ def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, des
     where = describe(cases[k]) if describe else f"test state {k}"
     return failed(name, f"{name}: differs from the reference at {where}: expected "
                         f"{np.round(expected[k], 6).tolist()}, got {np.round(got[k], 6).tolist()}.")
+
+
+def _carried(carry, got, expected):
+    """Return carry's message on an answer (got None: it raised), or '' (no carry, or nothing to carry)."""
+    if carry is None:
+        return ""
+    try:
+        return carry(got, expected)
+    except Exception:  # the exercise it calls does not run, or the answer itself does not
+        return ""
 
 
 def compare_value(name, value, expected, mistakes=(), rtol=2e-3, unit="", carry=None):

@@ -13,8 +13,11 @@ import base64
 import inspect
 import pickle
 import re
+import secrets
 
 from . import compare, selfcheck
+
+GRADED = f"_graded_{secrets.token_hex(4)}"  # the notebook's name of the functions graded so far (one per build)
 
 CHECK_CALL = re.compile(r"\b(?:selfcheck|stability_check|autopilot_check)\.(\w+)\((\w+)\)")
 FEEDBACK_CONFIG = ("c.GenerateFeedback.preprocessors = ['nbgrader.preprocessors.GetGrades', "
@@ -41,7 +44,13 @@ def _helpers():
 
 
 def hidden_test(name, argument):
-    """Return the hidden-test code of the check cell ``selfcheck.name(argument)`` ('' if it stores nothing)."""
+    """Return the hidden-test code of the check cell ``selfcheck.name(argument)`` ('' if it stores nothing).
+
+    The test runs in a namespace of its own, with Python's own builtins (a notebook that redefines
+    ``all`` or ``len`` changes nothing), and reads the student's names through ``_nb``, the notebook's
+    globals; it records each function it grades, and those it calls, there (under GRADED), so that a
+    later test can tell a function redefined since.
+    """
     check = getattr(selfcheck, name, None)
     if check is None:
         return ""
@@ -55,54 +64,72 @@ def hidden_test(name, argument):
         return ""
     kind, *data = record
     label = f"{argument} (graded test)"
+    answer = f"_nb[{argument!r}]"
     refused = f"assert not _target, f\"{label}: your answer calls the library's reference ({{_target}}); it scores 0\""
     differs = f"\"{label}: differs from the stored reference values\""
     head = ["import base64, inspect, math, pickle, types", "import numpy as np", ""]
     if kind == "value":
         expected, rtol, carry = data
-        body = [f"_ok = isinstance({argument}, (int, float, np.floating)) and math.isclose(float({argument}), "
+        body = [f"_ok = isinstance({answer}, (int, float, np.floating)) and math.isclose(float({answer}), "
                 f"{expected!r}, rel_tol={rtol!r}, abs_tol=1e-12)",
-                *_carried_value(argument, rtol, carry),
+                *_carried_value(answer, rtol, carry),
                 f"assert _ok, \"{label}: differs from the stored reference value\""]
-        return "\n".join(["### BEGIN HIDDEN TESTS", *head, *body, "### END HIDDEN TESTS"])
+        return _isolated([*head, *body])
     helpers = _helpers().splitlines()
     if kind == "function":
         cases, expected, rtol, atol, prefixes, carry, keys = data
         carried = carry[-1] if carry else None
+        calls = list(carry[1]) if carry else []   # recorded too: the functions it calls, as they are now
         agree = (f"all(g.shape == e.shape and np.allclose(g, e, rtol={rtol!r}, atol={atol!r}) "
                  "for g, e in zip({}, _expected))")
         body = [f"_cases, _expected, _carry = pickle.loads(base64.b64decode({_blob((cases, expected, carried))!r}))",
-                f"_target = next(library_names({argument}, {prefixes!r}, set()), '')",
+                f"_nb.setdefault({GRADED!r}, {{}}).update({{n: _nb[n] for n in {[argument, *calls]!r} if n in _nb}})",
+                f"_target = next(library_names({answer}, {prefixes!r}, set()), '')",
                 refused,
                 "try:",
-                f"    _got = [np.asarray(numbers({argument}(*c), {keys!r}), dtype=float).ravel() for c in _cases]",
+                f"    _got = [np.asarray(numbers({answer}(*c), {keys!r}), dtype=float).ravel() for c in _cases]",
                 f"    _ok = len(_got) == len(_expected) and {agree.format('_got')}",
                 "except Exception:  # an answer that raises, or returns another shape, differs",
                 "    _ok = False",
-                *_carried_function(carry, argument, agree, keys),
+                *_carried_function(carry, answer, agree, keys),
                 f"assert _ok, {differs}"]
     else:  # a driver: its marks at the stored calls
         ship, calls, expected, names, atol, prefixes = data
         body = [f"_ship, _calls, _expected = pickle.loads(base64.b64decode({_blob((ship, calls, expected))!r}))",
-                f"_target = next(library_names({argument}, {prefixes!r}, set()), '')",
+                f"_target = next(library_names({answer}, {prefixes!r}, set()), '')",
                 refused,
                 "for _kwargs, _e in zip(_calls, _expected):",
-                f"    _marks = {argument}(_ship, **_kwargs)",
+                f"    _marks = {answer}(_ship, **_kwargs)",
                 f"    _g = [x for n in {names!r} for s in [np.ravel(np.asarray(_marks[n][1], dtype=float))] "
                 "for x in (float(_marks[n][0]), s[3], s[4], math.degrees(s[5]))]",
                 f"    assert np.allclose(_g, _e, rtol=1e-4, atol={atol!r}), {differs}"]
-    return "\n".join(["### BEGIN HIDDEN TESTS", *head, *helpers, *body, "### END HIDDEN TESTS"])
+    return _isolated([*head, *helpers, *body])
 
 
-def _carried_function(carry, argument, agree, keys):
+QUOTES = "'" * 3  # the hidden test's code goes into a raw string between these
+
+
+def _isolated(lines):
+    """Return the hidden test's cell code: lines run by Python's own exec in a namespace of their own."""
+    code = "\n".join(lines)
+    assert QUOTES not in code
+    return "\n".join(["### BEGIN HIDDEN TESTS", "import builtins as _builtins",
+                      f"_builtins.exec(r{QUOTES}\n{code}\n{QUOTES}, "
+                      "{'__builtins__': _builtins, '_nb': _builtins.globals()})",
+                      "### END HIDDEN TESTS"])
+
+
+def _carried_function(carry, answer, agree, keys):
     """Return the hidden-test lines that accept an error carried forward from the exercises a function calls.
 
-    ("substitute", names, values): with the notebook's functions names replaced, while the answer runs
-    at the stored case k, by ones returning the stored reference values[k][i], the answer must give the
-    stored reference - abs_eom over the right-hand sides, vlcc_rhs over abs_eom. ("inline", names,
-    source): the same with the functions source defines (a function called more than once a case, as
-    advance_and_transfer by the circle metrics). An answer that does not call them, or calls them
-    wrongly, gains nothing; the notebook's own functions are put back.
+    ("substitute", names, payload): the notebook's functions names are replaced, while the answer runs
+    at the stored case k, by stand-ins that return the stored reference values[k][i] when they are
+    called with that case's arguments (calls[k], read by the names of signatures[name]) and NaN
+    otherwise; the answer must then give the stored reference - abs_eom over the right-hand sides,
+    vlcc_rhs over abs_eom. ("inline", names, source): the same with the functions source defines (a
+    function called more than once a case, as advance_and_transfer by the circle metrics). An answer
+    that does not call them, or calls them with other arguments, gains nothing; the notebook's own
+    functions are put back.
     """
     if not carry:
         return []
@@ -110,39 +137,56 @@ def _carried_function(carry, argument, agree, keys):
     if kind == "inline":  # the references' own code, written into the hidden test (they take any argument)
         substitute = ["        _inline = {'math': math, 'np': np}",
                       "        exec(_carry, _inline)",
-                      "        globals().update({_n: _inline[_n] for _n in _names})"]
-    else:  # "substitute": the stored reference value of each function at each case
-        substitute = ["        for _i, _n in enumerate(_names):",
-                      "            globals()[_n] = (lambda i: lambda *args, **kwargs: _carry[_case[0]][i])(_i)"]
+                      "        _nb.update({_n: _inline[_n] for _n in _names})"]
+    else:  # "substitute": the stored reference value of each function at each case, for its arguments only
+        substitute = ["        def _stand_in(i, name):",
+                      "            def f(*args, **kwargs):",
+                      "                given = {**dict(zip(_carry['signatures'][name], args)), **kwargs}",
+                      "                numbers_, ship = _carry['calls'][_case[0]]",
+                      "                uvr = (list(np.ravel(given['state'])[:3]) if 'state' in given",
+                      "                       else [given['u'], given['v'], given['r']])",
+                      "                value = _carry['values'][_case[0]][i]",
+                      "                same = given['ship'] is ship and np.allclose(",
+                      "                    np.asarray([*uvr, given['u_c'], given['delta']], dtype=float), numbers_,",
+                      "                    rtol=1e-12, atol=1e-15)",
+                      "                return value if same else np.full(np.shape(value), np.nan)",
+                      "            return f",
+                      "        _nb.update({_n: _stand_in(_i, _n) for _i, _n in enumerate(_names)})"]
     return ["if not _ok:  # error carried forward: the answer with the reference in place of what it calls",
             f"    _names, _case = {list(names)!r}, [0]",
-            "    _saved = {n: globals()[n] for n in _names if n in globals()}",
+            "    _saved = {n: _nb[n] for n in _names if n in _nb}",
             "    try:",
             *substitute,
             "        _alternative = []",
             "        for _k, _c in enumerate(_cases):",
             "            _case[0] = _k",
-            f"            _alternative.append(np.asarray(numbers({argument}(*_c), {keys!r}), dtype=float).ravel())",
+            f"            _alternative.append(np.asarray(numbers({answer}(*_c), {keys!r}), dtype=float).ravel())",
             f"        _ok = len(_alternative) == len(_expected) and {agree.format('_alternative')}",
             "    except Exception:",
             "        _ok = False",
             "    finally:",
-            "        globals().update(_saved)"]
+            "        for _n in _names:",
+            "            _nb.pop(_n, None)",
+            "        _nb.update(_saved)"]
 
 
-def _carried_value(argument, rtol, carry):
+def _carried_value(answer, rtol, carry):
     """Return the hidden-test lines that accept a number computed right from the student's own (wrong)
-    function: the 1000 s run ("integrate") of the student's vlcc_rhs, redone here with scipy."""
+    functions: the 1000 s run ("integrate") of the student's vlcc_rhs, redone here with scipy - only while
+    the functions of the model (chain) are those the hidden tests before it graded or called (none redefined
+    since: a dummy model put in after grading gains nothing)."""
     if not carry:
         return []
-    _, name, ship, u_c, duration_s, tolerances = carry
+    _, name, ship, u_c, duration_s, tolerances, chain = carry
     return ["if not _ok:  # error carried forward: the student's own model integrated right",
+            f"    _graded = _nb.get({GRADED!r}, {{}})",
             "    try:",
+            f"        assert all(_nb.get(n) is _graded[n] for n in {list(chain)!r} if n in _graded)",
             "        from scipy.integrate import solve_ivp",
             f"        _ship, _u_c, _tol = pickle.loads(base64.b64decode({_blob((ship, u_c, tolerances))!r}))",
-            f"        _run = solve_ivp(globals()[{name!r}], (0.0, {duration_s!r}), [_u_c, 0.0, 0.0, 0.0, 0.0, 0.0], "
+            f"        _run = solve_ivp(_nb[{name!r}], (0.0, {duration_s!r}), [_u_c, 0.0, 0.0, 0.0, 0.0, 0.0], "
             "args=(_ship, _u_c, 0.0), **_tol)",
-            f"        _ok = bool(_run.success) and math.isclose(float({argument}), math.degrees(_run.y[2, -1]), "
+            f"        _ok = bool(_run.success) and math.isclose(float({answer}), math.degrees(_run.y[2, -1]), "
             f"rel_tol={rtol!r})",
             "    except Exception:",
             "        _ok = False"]
