@@ -211,3 +211,34 @@ def test_the_run_keeps_its_point_when_the_right_hand_sides_checks_fail_before_th
     assert scores == {"surge_rhs": 1, "abs_eom": 1, "vlcc_rhs": 1, "yaw_rate_after_1000_s": 1}
     exec("sway_rhs = lambda *args: 0.0", ns)                          # redefined after abs_eom graded it
     assert _scores(hidden, ns, ["yaw_rate_after_1000_s"]) == {"yaw_rate_after_1000_s": 0}
+
+
+def test_a_run_from_a_model_whose_vlcc_rhs_failed_is_not_carried():
+    # abs_eom and vlcc_rhs fail their checks (nbgrader stops their cells before the hidden tests): a dummy run
+    # in their place gains nothing.
+    from test_mistakes import NB04, _cell
+    hidden, ns = _model_04()
+    exec(_cell(NB04, "abs_eom").replace("ship.mass_kg - k * L**3 * d.Xup", "ship.mass_kg"), ns)
+    _scores(hidden, ns, ["surge_rhs", "sway_rhs", "yaw_rhs"])
+    exec("abs_eom = lambda *args: np.zeros(3)\nr_end = 0.0", ns)
+    assert _scores(hidden, ns, ["yaw_rate_after_1000_s"]) == {"yaw_rate_after_1000_s": 0}
+
+
+def test_a_stand_in_reads_the_arguments_by_the_students_own_parameter_names():
+    from test_mistakes import NB04, _cell
+    hidden, ns = _model_04(**MVR_IN_SWAY)
+    exec(_cell(NB04, "vlcc_rhs").replace("abs_eom(t, state, ship, u_c, delta)",
+                                         "abs_eom(t, eta_state=state[:3], ship=ship, u_c=u_c, delta=delta)"), ns)
+    assert _scores(hidden, ns, ["vlcc_rhs"]) == {"vlcc_rhs": 1}
+
+
+def test_a_model_that_gives_nan_stops_the_hidden_run_with_no_point():
+    import numpy as np
+    from test_mistakes import NB04, _cell
+    hidden, ns = _model_04()
+    exec(_cell(NB04, "abs_eom").replace("sway_rhs(u, v, r, ship, u_c, delta)", "sway_rhs(v, u, r, ship, u_c, delta)"),
+         ns)                                                        # u = 0 in the sway: NaN from the first step
+    ns["r_end"] = 0.0       # not the reference: the hidden test integrates the model (scipy looped on NaN before)
+    with np.errstate(all="ignore"):
+        scores = _scores(hidden, ns)
+    assert scores["abs_eom"] == 0 and scores["yaw_rate_after_1000_s"] == 0, scores

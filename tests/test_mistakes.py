@@ -203,3 +203,15 @@ def test_a_circle_metrics_mistake_is_named_under_a_wrong_advance_and_transfer_to
     metrics.__globals__["advance_and_transfer"] = _with(NB06, "advance_and_transfer", *SWAPPED)
     verdict = selfcheck.circle_metrics(metrics)
     assert not verdict and words in verdict.message and "advance_and_transfer is wrong as well" in verdict.message
+
+
+def test_an_abs_eom_mistake_is_named_alone_under_a_wrong_sway_rhs():
+    ns = _namespace()
+    for notebook, fn in PRIMES + ((NB04, "surge_rhs"), (NB04, "yaw_rhs")):
+        exec(_cell(notebook, fn), ns)
+    exec(_cell(NB04, "sway_rhs").replace("- ship.mass_kg * u * r", "+ ship.mass_kg * v * r"), ns)
+    exec(_cell(NB04, "abs_eom").replace("ship.mass_kg - k * L**3 * d.Xup", "ship.mass_kg"), ns)
+    verdict = selfcheck.abs_eom(ns["abs_eom"])
+    assert not verdict and "m v r" not in verdict.message, verdict.message
+    assert "the mass matrix or the solve" in verdict.message, verdict.message
+    assert "sway_rhs is wrong as well" in verdict.message, verdict.message

@@ -25,7 +25,7 @@ from .. import abs_model, maneuvers
 from ..abs_model import accelerations, hull_forces, mass_matrix
 from ..maneuvers import straight_run
 from ..ship import DERIVATIVE_NAMES, modified, ship_or_default
-from .compare import CHECKED, compare, compare_value, evaluate, numbers, same
+from .compare import CARRIED, PASSED, compare, compare_value, evaluate, numbers, same
 
 EQUATIONS = ("surge", "sway", "yaw")
 MISTAKES = {  # name -> what the verdict says (the equation it is found in is added)
@@ -326,7 +326,7 @@ def abs_eom(student, ship=None):
             return forces if kind == "no_solve" else np.linalg.solve(_mass(ship_, (kind,)), forces)
         return f
 
-    def diagnose(got):
+    def part_by_part(got):
         # Multiplied back by the right mass matrix, the answer's accelerations are its right-hand sides.
         forces = [mass_matrix(c[3]) @ g for c, g in zip(plain, got)]
         found = {}
@@ -338,9 +338,22 @@ def abs_eom(student, ship=None):
         return _verdict(found) if found and any(found.values()) else ""
 
     mistakes = [(text, whole(kind)) for kind, text in WHOLE_MISTAKES.items()]
+
     def wrong_rhs():
         own = _own(student, OWN_RHS) or ()
         return [n for k, (n, f) in enumerate(zip(OWN_RHS, own)) if _evaluates_otherwise(f, _rhs_reference(k), plain)]
+
+    def diagnose(got):
+        wrong = wrong_rhs()
+        if not wrong:
+            return part_by_part(got)
+        # Its own mistake under wrong right-hand sides: named as it shows with the reference ones in their place.
+        mine = with_reference_for(student, {n: _rhs_reference(k) for k, n in enumerate(OWN_RHS)}, cases)
+        found = next((text for text, f in mistakes if same(mine, evaluate(f, cases), 1e-8, 1e-14)), "")
+        found = found or part_by_part(mine) or ("the mass matrix or the solve differs from the reference (run "
+                                                "with the reference right-hand sides in place of yours)")
+        names, checks = " and ".join(wrong), "their checks name" if len(wrong) > 1 else "its check names"
+        return f"{found} (your {names} {'are' if len(wrong) > 1 else 'is'} wrong as well: {checks} how)"
 
     carry = _carry(student, OWN_RHS, [_rhs_reference(k) for k in range(3)], cases, 1e-8, 1e-14,
                    "your mass-matrix solve is right", wrong_rhs)
@@ -403,9 +416,26 @@ def vlcc_rhs(student):
 RUN_TOLERANCES = {"rtol": 1e-8, "atol": 1e-10}  # the notebook's 1000 s run (its hint gives them)
 
 
-def own_yaw_rate_deg_s(rhs, ship, u_c, duration_s):
-    """Return the yaw rate (deg/s) at duration_s of rhs integrated from the straight course, rudder amidships."""
-    run = solve_ivp(rhs, (0.0, duration_s), [u_c, 0.0, 0.0, 0.0, 0.0, 0.0], args=(ship, u_c, 0.0), **RUN_TOLERANCES)
+MAX_RUN_CALLS = 200_000  # a 1000 s run of the model takes a few thousand evaluations; more is a model that runs away
+
+
+def own_yaw_rate_deg_s(rhs, ship, u_c, duration_s, max_calls=MAX_RUN_CALLS):
+    """Return the yaw rate (deg/s) at duration_s of rhs integrated from the straight course, rudder amidships
+    (NaN for a model that gives a non-finite value or needs more than max_calls evaluations)."""
+    calls = [0]
+
+    def finite(t, y, *args):
+        calls[0] += 1
+        dy = np.asarray(rhs(t, y, *args), dtype=float)
+        if not np.all(np.isfinite(dy)) or calls[0] > max_calls:
+            raise FloatingPointError("the model does not give a finite run")
+        return dy
+
+    try:
+        run = solve_ivp(finite, (0.0, duration_s), [u_c, 0.0, 0.0, 0.0, 0.0, 0.0], args=(ship, u_c, 0.0),
+                        **RUN_TOLERANCES)
+    except FloatingPointError:
+        return math.nan
     return math.degrees(run.y[2, -1]) if run.success else math.nan
 
 
@@ -417,8 +447,8 @@ def yaw_rate_after_1000_s(r_deg_s):
                 ("the yaw rate with the wrong sign (negative = turning to port)", -expected)]
 
     def carry(number):
-        # Error carried forward: the student's own vlcc_rhs (right or wrong) integrated right.
-        own = CHECKED.get("vlcc_rhs")
+        # Error carried forward: the student's own vlcc_rhs (passed or carried: its own part right) integrated.
+        own = PASSED.get("vlcc_rhs") or CARRIED.get("vlcc_rhs")
         if own is None:
             return ""
         mine = own_yaw_rate_deg_s(own, ship, ship.approach_speed_m_s, 1000.0)

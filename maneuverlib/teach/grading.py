@@ -16,6 +16,7 @@ import re
 import secrets
 
 from . import compare, selfcheck
+from .checks_abs import MAX_RUN_CALLS
 
 GRADED = f"_graded_{secrets.token_hex(4)}"  # the notebook's name of the functions graded so far (one per build)
 
@@ -83,7 +84,8 @@ def hidden_test(name, argument):
         agree = (f"all(g.shape == e.shape and np.allclose(g, e, rtol={rtol!r}, atol={atol!r}) "
                  "for g, e in zip({}, _expected))")
         body = [f"_cases, _expected, _carry = pickle.loads(base64.b64decode({_blob((cases, expected, carried))!r}))",
-                f"_nb.setdefault({GRADED!r}, {{}}).update({{n: _nb[n] for n in {[argument, *calls]!r} if n in _nb}})",
+                f"_graded = _nb.setdefault({GRADED!r}, {{}})",
+                f"_graded.update({{n: _nb[n] for n in {[argument, *calls]!r} if n in _nb and n not in _graded}})",
                 f"_target = next(library_names({answer}, {prefixes!r}, set()), '')",
                 refused,
                 "try:",
@@ -141,6 +143,12 @@ def _carried_function(carry, answer, agree, keys):
     else:  # "substitute": the stored reference value of each function at each case, for its arguments only
         substitute = ["        def _stand_in(i, name):",
                       "            def f(*args, **kwargs):",
+                      "                try:  # the arguments by position in the student's own function's signature",
+                      "                    bound = inspect.signature(_saved[name]).bind(*args, **kwargs)",
+                      "                    bound.apply_defaults()",
+                      "                    args, kwargs = tuple(bound.arguments.values()), {}",
+                      "                except (KeyError, TypeError, ValueError):",
+                      "                    pass",
                       "                given = {**dict(zip(_carry['signatures'][name], args)), **kwargs}",
                       "                numbers_, ship = _carry['calls'][_case[0]]",
                       "                uvr = (list(np.ravel(given['state'])[:3]) if 'state' in given",
@@ -173,18 +181,26 @@ def _carried_function(carry, answer, agree, keys):
 def _carried_value(answer, rtol, carry):
     """Return the hidden-test lines that accept a number computed right from the student's own (wrong)
     functions: the 1000 s run ("integrate") of the student's vlcc_rhs, redone here with scipy - only while
-    the functions of the model (chain) are those the hidden tests before it graded or called (none redefined
-    since: a dummy model put in after grading gains nothing)."""
+    every function of the model (chain) was recorded by a hidden test before it (each records, at its first
+    sight, the function it grades and those it calls) and none was redefined since: a dummy model put in
+    after grading, or in place of a vlcc_rhs that failed its check, gains nothing."""
     if not carry:
         return []
     _, name, ship, u_c, duration_s, tolerances, chain = carry
     return ["if not _ok:  # error carried forward: the student's own model integrated right",
             f"    _graded = _nb.get({GRADED!r}, {{}})",
             "    try:",
-            f"        assert all(_nb.get(n) is _graded[n] for n in {list(chain)!r} if n in _graded)",
+            f"        assert all(n in _graded and _nb.get(n) is _graded[n] for n in {list(chain)!r})",
             "        from scipy.integrate import solve_ivp",
             f"        _ship, _u_c, _tol = pickle.loads(base64.b64decode({_blob((ship, u_c, tolerances))!r}))",
-            f"        _run = solve_ivp(_nb[{name!r}], (0.0, {duration_s!r}), [_u_c, 0.0, 0.0, 0.0, 0.0, 0.0], "
+            "        _calls = [0]",
+            "        def _finite(t, y, *args):  # a model that gives NaN or runs away stops the run: no point",
+            "            _calls[0] += 1",
+            f"            dy = np.asarray(_nb[{name!r}](t, y, *args), dtype=float)",
+            f"            if not np.all(np.isfinite(dy)) or _calls[0] > {MAX_RUN_CALLS}:",
+            "                raise FloatingPointError('the model does not give a finite run')",
+            "            return dy",
+            f"        _run = solve_ivp(_finite, (0.0, {duration_s!r}), [_u_c, 0.0, 0.0, 0.0, 0.0, 0.0], "
             "args=(_ship, _u_c, 0.0), **_tol)",
             f"        _ok = bool(_run.success) and math.isclose(float({answer}), math.degrees(_run.y[2, -1]), "
             f"rel_tol={rtol!r})",
