@@ -8,13 +8,14 @@ the term) that is wrong: abs_eom's accelerations are multiplied back by the mass
 the three right-hand sides is judged on its own.
 
 Error carried forward: a mistake costs the check of the cell it is in, and no other. abs_eom passes
-when, run with the reference right-hand sides in place of the student's (:func:`with_reference_for`),
+when, run with the reference right-hand sides in place of the student's (:func:`compare.with_reference_for`),
 it gives the reference accelerations; vlcc_rhs when, run with the reference abs_eom in place of the
 student's, it gives the reference; the 1000 s yaw rate when it is the student's own vlcc_rhs
 integrated right. Each says which exercise it carries the mistake of, and the runs below keep the
 library's reference (:func:`compare.own_or_reference`). Swapping in the reference, rather than
 trusting the student's own functions, leaves nothing to gain from redefining them (zeros in, zeros out).
 """
+import functools
 import itertools
 import math
 
@@ -25,7 +26,18 @@ from .. import abs_model, maneuvers
 from ..abs_model import accelerations, hull_forces, mass_matrix
 from ..maneuvers import straight_run
 from ..ship import DERIVATIVE_NAMES, modified, ship_or_default
-from .compare import CARRIED, PASSED, compare, compare_value, evaluate, numbers, same
+from .compare import (
+    CARRIED,
+    PASSED,
+    carried_message,
+    carry_forward,
+    compare,
+    compare_value,
+    evaluate,
+    own_functions,
+    same,
+    with_reference_for,
+)
 
 EQUATIONS = ("surge", "sway", "yaw")
 MISTAKES = {  # name -> what the verdict says (the equation it is found in is added)
@@ -190,49 +202,6 @@ MODULES = (abs_model, maneuvers)  # an answer that calls into these hands the ex
 OWN_RHS = ("surge_rhs", "sway_rhs", "yaw_rhs")  # the exercises abs_eom calls (its error carried forward)
 
 
-def _own(student, names):
-    """Return the student's functions names from the notebook the answer was defined in (None if one is missing)."""
-    scope = getattr(student, "__globals__", {})
-    own = [scope.get(n) for n in names]
-    return own if all(callable(f) for f in own) else None
-
-
-def with_reference_for(student, references, cases, keys=None):
-    """Return student's outputs at cases (at keys, for a dict) with the notebook's functions named in references
-    (name -> reference function) replaced by the references while it runs: what the answer gives when what it
-    calls is right."""
-    scope = student.__globals__
-    saved = {name: scope[name] for name in references}
-    try:
-        scope.update(references)
-        return [np.asarray(numbers(student(*c), keys), dtype=float).ravel() for c in cases]
-    finally:
-        scope.update(saved)
-
-
-def _carried_message(start, exercises):
-    """Return the verdict of an answer whose own part is right and which carries the mistake of exercises."""
-    names = " and ".join(exercises)
-    checks = "their checks above name them" if len(exercises) > 1 else "its check above names it"
-    return (f"point kept: {start}; the result carries the mistake of your {names} ({checks}) - fix {names} and run "
-            "the cells from there again.")
-
-
-def _carry(student, names, references, cases, rtol, atol, start, culprits):
-    """Return carry(got, expected) for compare: the answer passes when, with the references in place of the
-    exercises names it calls, it gives the reference at cases (error carried forward). culprits() returns the
-    exercises whose mistake it then carries (none: nothing to carry)."""
-    def carry(_got, expected):
-        exercises = culprits() if _own(student, names) is not None else []
-        if not exercises:
-            return ""
-        if not same(with_reference_for(student, dict(zip(names, references)), cases), expected, rtol, atol):
-            return ""
-        return _carried_message(start, exercises)
-
-    return carry
-
-
 def _model_culprits(scope, cases, names=(*OWN_RHS, "abs_eom")):
     """Return the student's functions of the model (in scope, a notebook's globals) whose own part is wrong at the
     kinematics check's states [(t, state, ship, u_c, delta)] on the VLCC: a right-hand side that differs from the
@@ -249,15 +218,16 @@ def _model_culprits(scope, cases, names=(*OWN_RHS, "abs_eom")):
         if not callable(func):
             continue
         reference, at = references[name]
-        try:
-            own = (with_reference_for(func, below[name], at) if name in below and _own(func, below[name])
-                   else evaluate(func, at))
-            wrong = not same(own, evaluate(reference, at), 1e-8, 1e-6)
-        except Exception:
-            wrong = True
-        if wrong:
+        if name in below and own_functions(func, below[name]):   # its own part: what it calls swapped for the reference
+            func = functools.partial(_with_reference_at, func, below[name])
+        if _evaluates_otherwise(func, reference, at):
             found.append(name)
     return found
+
+
+def _with_reference_at(func, references, *args):
+    """Return func's output at args with the notebook's functions in references replaced by them."""
+    return with_reference_for(func, references, [args])[0]
 
 
 def _evaluates_otherwise(func, reference, cases):
@@ -340,7 +310,7 @@ def abs_eom(student, ship=None):
     mistakes = [(text, whole(kind)) for kind, text in WHOLE_MISTAKES.items()]
 
     def wrong_rhs():
-        own = _own(student, OWN_RHS) or ()
+        own = own_functions(student, OWN_RHS) or ()
         return [n for k, (n, f) in enumerate(zip(OWN_RHS, own)) if _evaluates_otherwise(f, _rhs_reference(k), plain)]
 
     def diagnose(got):
@@ -355,7 +325,7 @@ def abs_eom(student, ship=None):
         names, checks = " and ".join(wrong), "their checks name" if len(wrong) > 1 else "its check names"
         return f"{found} (your {names} {'are' if len(wrong) > 1 else 'is'} wrong as well: {checks} how)"
 
-    carry = _carry(student, OWN_RHS, [_rhs_reference(k) for k in range(3)], cases, 1e-8, 1e-14,
+    carry = carry_forward(student, OWN_RHS, [_rhs_reference(k) for k in range(3)], cases, 1e-8, 1e-14,
                    "your mass-matrix solve is right", wrong_rhs)
     carry.spec = ("substitute", OWN_RHS, {
         "values": [[f(*c) for f in map(_rhs_reference, range(3))] for c in plain],
@@ -402,7 +372,7 @@ def vlcc_rhs(student):
         ("cos and sin swapped: x0 (north) grows with u cos(psi), y0 (east) with u sin(psi)", _vlcc_rhs(swap=True)),
     ]
     cases = _kinematics_cases()
-    carry = _carry(student, ("abs_eom",), [_eom_reference], cases, 1e-7, 1e-12, "your kinematics are right",
+    carry = carry_forward(student, ("abs_eom",), [_eom_reference], cases, 1e-7, 1e-12, "your kinematics are right",
                    lambda: _model_culprits(student.__globals__, cases))
     carry.spec = ("substitute", ("abs_eom",), {
         "values": [[_eom_reference(*c)] for c in cases],
@@ -456,7 +426,7 @@ def yaw_rate_after_1000_s(r_deg_s):
             return ""
         scope = getattr(own, "__globals__", {})
         culprits = _model_culprits(scope, _kinematics_cases(), (*OWN_RHS, "abs_eom", "vlcc_rhs")) or ["vlcc_rhs"]
-        return _carried_message("it is your own vlcc_rhs integrated right", culprits)
+        return carried_message("it is your own vlcc_rhs integrated right", culprits)
 
     # The hidden test integrates the notebook's vlcc_rhs only while the model's functions are the ones graded.
     carry.spec = ("integrate", "vlcc_rhs", ship, ship.approach_speed_m_s, 1000.0, RUN_TOLERANCES,

@@ -14,9 +14,8 @@ from .. import criteria, geometry, maneuvers
 from ..maneuvers import circle_test, zigzag_test
 from ..ship import modified, ship_or_default
 from ..validate import InputError
-from .checks_abs import with_reference_for
 from .checks_drivers import CIRCLE_MARKS, reference_circle_run, reference_zigzag_run
-from .compare import compare, compare_value, same
+from .compare import carry_forward, compare, compare_value, same, with_reference_for
 
 # ---------------------------------------------------------------- Exercise 6: the turning circle
 
@@ -200,23 +199,13 @@ def circle_metrics(student):
     def reference(marks):
         return _metrics_from(marks, reference_advance_and_transfer)
 
-    def carry(got, expected):
-        # Error carried forward: right with the reference advance_and_transfer in place of the student's.
-        own = getattr(student, "__globals__", {}).get("advance_and_transfer")
-        if not callable(own):
-            return ""
-        with_reference = with_reference_for(student, {"advance_and_transfer": reference_advance_and_transfer}, cases,
-                                            CIRCLE_METRICS)
-        if not same(with_reference, expected, 1e-6, 1e-6):
-            return ""
-        return ("point kept: your metrics are read right; the result carries the mistake of your "
-                "advance_and_transfer (its check above names it) - fix advance_and_transfer and run the cells from "
-                "there again.")
+    at = {"advance_and_transfer": reference_advance_and_transfer}   # what it calls, right
+    carry = carry_forward(student, list(at), list(at.values()), cases, 1e-6, 1e-6, "your metrics are read right",
+                          lambda: list(at), keys=CIRCLE_METRICS)
 
     def diagnose(got):
         # Its own mistake under a wrong advance_and_transfer: named as if that were right.
-        with_reference = with_reference_for(student, {"advance_and_transfer": reference_advance_and_transfer}, cases,
-                                            CIRCLE_METRICS)
+        with_reference = with_reference_for(student, at, cases, CIRCLE_METRICS)
         for description, wrong in mistakes:
             wrong_out = [np.asarray(list(wrong(*c).values()), dtype=float) for c in cases]
             if same(with_reference, wrong_out, 1e-6, 1e-6):

@@ -26,7 +26,6 @@ PASSED: dict = {}  # exercise name -> the answer (function) that passed its late
 # exercise name -> the answer whose own part passed while it carries the mistake of an exercise it calls
 # (error carried forward: the point is its own, the runs below still take the library's reference)
 CARRIED: dict = {}
-CHECKED: dict = {}  # exercise name -> the answer its latest check could run (right or wrong)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -215,6 +214,52 @@ def same(a, b, rtol, atol):
                                     for x, y in zip(a, b))
 
 
+# ---------------------------------------------------------------- error carried forward
+
+def own_functions(student, names):
+    """Return the notebook's functions names, from the globals the answer was defined in (None if one is missing)."""
+    scope = getattr(student, "__globals__", {})
+    own = [scope.get(n) for n in names]
+    return own if all(callable(f) for f in own) else None
+
+
+def with_reference_for(student, references, cases, keys=None):
+    """Return student's outputs at cases (at keys, for a dict) with the notebook's functions named in references
+    (name -> reference function) replaced by the references while it runs: what the answer gives when what it
+    calls is right."""
+    scope = student.__globals__
+    saved = {name: scope[name] for name in references}
+    try:
+        scope.update(references)
+        return [np.asarray(numbers(student(*c), keys), dtype=float).ravel() for c in cases]
+    finally:
+        scope.update(saved)
+
+
+def carried_message(start, exercises):
+    """Return the verdict of an answer whose own part is right and which carries the mistake of exercises."""
+    names = " and ".join(exercises)
+    checks = "their checks above name them" if len(exercises) > 1 else "its check above names it"
+    return (f"point kept: {start}; the result carries the mistake of your {names} ({checks}) - fix {names} and run "
+            "the cells from there again.")
+
+
+def carry_forward(student, names, references, cases, rtol, atol, start, culprits, keys=None):
+    """Return carry(got, expected) for :func:`compare`: the answer passes when, with the references in place of
+    the notebook's functions names it calls, it gives the reference at cases. culprits() returns the exercises
+    whose mistake it then carries (none: nothing to carry)."""
+    def carry(_got, expected):
+        exercises = culprits() if own_functions(student, names) is not None else []
+        if not exercises:
+            return ""
+        if not same(with_reference_for(student, dict(zip(names, references)), cases, keys), expected, rtol, atol):
+            return ""
+        return carried_message(start, exercises)
+
+    return carry
+
+
+
 def parameter_names(func, count):
     """Return the names of the first count positional parameters of func (or 'argument k')."""
     try:
@@ -311,7 +356,6 @@ def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, des
         if isinstance(error, NotImplementedError):
             return failed(name, blank_message(name, student, error), mistake="blank")
         return failed(name, f"{name}: calling your function raised {type(error).__name__}: {error}")
-    CHECKED[name] = student
     bad = [k for k, (a, b) in enumerate(zip(got, expected)) if not same([a], [b], rtol, atol)]
     if not bad:
         return passed(name, f"{name}: matches the reference at all {len(cases)} test states. Well done!", student)
@@ -341,12 +385,12 @@ def compare(name, student, reference, cases, mistakes, rtol=1e-6, atol=1e-9, des
                         f"{np.round(expected[k], 6).tolist()}, got {np.round(got[k], 6).tolist()}.")
 
 
-def _carried(carry, got, expected):
-    """Return carry's message on an answer (got None: it raised), or '' (no carry, or nothing to carry)."""
+def _carried(carry, *answer):
+    """Return carry's message on an answer, or '' (no carry, or nothing to carry)."""
     if carry is None:
         return ""
     try:
-        return carry(got, expected)
+        return carry(*answer)
     except Exception:  # the exercise it calls does not run, or the answer itself does not
         return ""
 
@@ -366,13 +410,9 @@ def compare_value(name, value, expected, mistakes=(), rtol=2e-3, unit="", carry=
     RECORD[name] = ("value", float(expected), rtol, getattr(carry, "spec", None))
     if math.isclose(number, expected, rel_tol=rtol, abs_tol=1e-12):
         return passed(name, f"{name}: {number:.4g}{unit} agrees with the reference. Well done!")
-    if carry is not None:
-        try:
-            message = carry(number)
-        except Exception:
-            message = ""
-        if message:
-            return carried(name, f"{name}: {number:.4g}{unit} - {message}", None)
+    message = _carried(carry, number)
+    if message:
+        return carried(name, f"{name}: {number:.4g}{unit} - {message}", None)
     for description, wrong in mistakes:
         if math.isclose(number, wrong, rel_tol=rtol, abs_tol=1e-12):
             return failed(name, f"{name}: {number:.4g}{unit} looks like {description}.", mistake=description)

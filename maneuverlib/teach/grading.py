@@ -56,9 +56,8 @@ def hidden_test(name, argument):
     if check is None:
         return ""
     compare.RECORD.pop(_recorded_name(check), None)
-    compare.CHECKED.clear()  # no answer of an earlier check for this one to carry an error from
     check(_recorder if _takes_function(check) else 0.0)
-    for verdicts in (compare.FAILED, compare.CARRIED, compare.CHECKED):
+    for verdicts in (compare.FAILED, compare.CARRIED):
         verdicts.clear()
     record = compare.RECORD.get(_recorded_name(check))
     if record is None:
