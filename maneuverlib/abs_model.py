@@ -153,22 +153,27 @@ class Model:
         if not u > 0:
             raise ModelValidityError(f"surge speed u = {u:.4g} m/s at t = {t:.1f} s is outside "
                                      f"the model's validity (the ABS model needs u > 0)")
+        u_dot, v_dot, r_dot = self.accelerations(u, v, r, delta, u_c)
+        cos_psi, sin_psi = math.cos(psi), math.sin(psi)
+        return np.array([
+            u_dot,
+            v_dot,
+            r_dot,
+            u * cos_psi - v * sin_psi,
+            u * sin_psi + v * cos_psi,
+            r,
+            delta_rate,
+        ])
+
+    def accelerations(self, u: float, v: float, r: float, delta: float, u_c: float) -> tuple[float, float, float]:
+        """Return (u_dot, v_dot, r_dot) for Python floats with u > 0 (unchecked: the callers check)."""
         L, mass = self.L_m, self.mass_kg
         xp, yp, np_ = self.forces_prime(v / u, r * L / u, delta, u_c / u)
         q = self.scale_per_u2 * u * u
         # The rigid-body terms of docs/model.md §4: m v r in surge, -m u r in sway (x_G = 0).
         fx, fy, fn = xp * q + mass * v * r, yp * q - mass * u * r, np_ * q * L
         i = self.inverse_mass
-        cos_psi, sin_psi = math.cos(psi), math.sin(psi)
-        return np.array([
-            i[0] * fx,
-            i[4] * fy + i[5] * fn,
-            i[7] * fy + i[8] * fn,
-            u * cos_psi - v * sin_psi,
-            u * sin_psi + v * cos_psi,
-            r,
-            delta_rate,
-        ])
+        return i[0] * fx, i[4] * fy + i[5] * fn, i[7] * fy + i[8] * fn
 
 
 def prepare(ship: "Ship") -> Model:

@@ -28,6 +28,10 @@ from .units import knots_to_m_s
 CURVE_STEP_PRIME = 0.004
 CURVE_MAX_STEP_DEG_S = 0.005
 AUTO_LIMIT_DEG_S = 2.0  # the automatic range never goes past this yaw rate
+# A steady turn is solved when its scaled accelerations are all within RESIDUAL_TOL; Newton's steps
+# stop below NEWTON_XTOL (x = [u/u_c, v/u_c, delta] is of order 1) after at most NEWTON_ITERATIONS.
+RESIDUAL_TOL = 1e-10
+NEWTON_STEP, NEWTON_XTOL, NEWTON_ITERATIONS = 1e-7, 1e-10, 8
 
 
 @dataclass(frozen=True)
@@ -76,38 +80,70 @@ def _scaled_residual(model, u_c, r):
     """Return f(x) for x = [u/u_c, v/u_c, delta]: the accelerations made nondimensional by L/u_c^2."""
     length = model.ship.L_m
     scale = length / (u_c * u_c)
-    state = np.zeros(7)
+    accelerations = model.accelerations
 
     def residual(x):
-        u = x[0] * u_c
+        u = float(x[0]) * u_c
         if not u > 0:
             return [1e3, 1e3, 1e3]  # outside the model: push the solver back
-        state[0], state[1], state[2], state[6] = u, x[1] * u_c, r, x[2]
-        du, dv, dr = model.rhs(0.0, state, u_c, 0.0)[:3]
+        du, dv, dr = accelerations(u, float(x[1]) * u_c, r, float(x[2]), u_c)
         return [du * scale, dv * scale, dr * length * scale]
     return residual
 
 
+def _newton(residual, guess):
+    """Return the root of residual near guess by Newton's method (chord: one Jacobian), or None.
+
+    From the continuation's secant start it converges in two or three steps; fsolve, which builds
+    its Jacobian again and takes more careful steps, is the fallback when it does not.
+    """
+    x = [float(g) for g in guess]
+    f = residual(x)
+    jacobian = np.empty((3, 3))
+    for k in range(3):
+        moved = list(x)
+        moved[k] += NEWTON_STEP
+        jacobian[:, k] = np.subtract(residual(moved), f) / NEWTON_STEP
+    try:
+        inverse = np.linalg.inv(jacobian).tolist()
+    except np.linalg.LinAlgError:
+        return None
+    for _ in range(NEWTON_ITERATIONS):
+        step = [row[0] * f[0] + row[1] * f[1] + row[2] * f[2] for row in inverse]
+        x = [xk - sk for xk, sk in zip(x, step)]
+        f = residual(x)
+        if max(abs(sk) for sk in step) < NEWTON_XTOL:
+            return np.array(x) if max(abs(fk) for fk in f) <= RESIDUAL_TOL and x[0] > 0 else None
+    return None
+
+
 def _solve_steady(model, u_c, r, guess):
     """Return [u/u_c, v/u_c, delta] of the steady turn at yaw rate r (rad/s), or None if none is found."""
-    solution, info, ok, _ = fsolve(_scaled_residual(model, u_c, r), guess, full_output=True, xtol=1e-13)
+    residual = _scaled_residual(model, u_c, r)
+    solution = _newton(residual, guess)
+    if solution is not None:
+        return solution
+    solution, info, ok, _ = fsolve(residual, guess, full_output=True, xtol=1e-13)
     # The residual decides, not fsolve's flag: at full convergence it may report "no progress".
-    if np.max(np.abs(info["fvec"])) > 1e-10 or solution[0] <= 0:
+    if np.max(np.abs(info["fvec"])) > RESIDUAL_TOL or solution[0] <= 0:
         return None
     return solution
 
 
-def _is_stable(model, u_c, u, v, r, delta):
-    """Return True if the steady turn is stable at a fixed rudder (Jacobian eigenvalues, real part < 0)."""
-    base = np.array([u, v, r, 0.0, 0.0, 0.0, delta])
-    f0 = model.rhs(0.0, base, u_c, 0.0)[:3]
+def _stable(model, u_c, turns):
+    """Return, for each steady turn (u, v, r, delta), True if it is stable at a fixed rudder (the
+    eigenvalues of the Jacobian of u_dot, v_dot, r_dot in u, v, r all have negative real parts)."""
     steps = (1e-6 * u_c, 1e-6 * u_c, 1e-6 * u_c / model.ship.L_m)
-    jac = np.empty((3, 3))
-    for k, h in enumerate(steps):
-        moved = base.copy()
-        moved[k] += h
-        jac[:, k] = (model.rhs(0.0, moved, u_c, 0.0)[:3] - f0) / h
-    return bool(np.max(np.linalg.eigvals(jac).real) < 0)
+    jacobians = np.empty((len(turns), 3, 3))
+    for n, (u, v, r, delta) in enumerate(turns):
+        base = [u, v, r]
+        f0 = model.accelerations(u, v, r, delta, u_c)
+        for k, h in enumerate(steps):
+            moved = list(base)
+            moved[k] += h
+            jacobians[n, :, k] = np.subtract(model.accelerations(*moved, delta, u_c), f0) / h
+    # one batched eigenvalue call: a call per 3x3 matrix costs more than the matrix
+    return (np.linalg.eigvals(jacobians).real.max(axis=1) < 0).tolist() if len(turns) else []
 
 
 def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
@@ -124,6 +160,9 @@ def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
     found, guess = {}, np.array([1.0, 0.0, 0.0])
     for magnitude in grid:
         r = side * float(magnitude)
+        if len(found) >= 2:  # start on the secant through the last two solutions: fewer solver steps
+            (r_1, x_1), (r_2, x_2) = list(found.items())[-2:]
+            guess = x_2 + (x_2 - x_1) * (r - r_2) / (r_2 - r_1)
         solution = _solve_steady(model, u_c, r, guess)
         if solution is None or abs(solution[2]) > max_rudder_rad:
             if auto:
@@ -133,8 +172,7 @@ def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
                 f"yaw_rates_deg_s: no steady turn at r = {math.degrees(r):.4g} deg/s with the rudder "
                 f"within +-{math.degrees(max_rudder_rad):g} deg; the steady yaw rates of this ship "
                 f"reach about {reach:.3g} deg/s on this side")
-        found[r] = solution
-        guess = solution
+        found[r] = guess = solution
     return found
 
 
@@ -177,10 +215,11 @@ def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
 
     At each yaw rate r the surge speed u, the sway speed v and the rudder angle delta that make all
     three accelerations vanish are found by root finding, starting from the straight course and
-    stepping outward in r (at most 0.004 in r' = r L / V a step, each solve starting from the last), so that
-    the unstable middle branch is followed like the stable ones. ``yaw_rates_deg_s=None`` walks out
-    on both sides until the rudder passes ``max_rudder_deg`` or no steady turn exists. The folds
-    are located by brentq on the slope d delta / d r, and the zero-rudder turns by brentq on delta.
+    stepping outward in r (at most 0.004 in r' = r L / V a step, each solve starting on the secant
+    through the last two), so that the unstable middle branch is followed like the stable ones.
+    ``yaw_rates_deg_s=None`` walks out on both sides until the rudder passes ``max_rudder_deg`` or
+    no steady turn exists. The folds are located by brentq on the slope d delta / d r, and the
+    zero-rudder turns by brentq on delta.
 
     Parameters
     ----------
@@ -241,14 +280,11 @@ def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
     walk_pairs = tuple((r, solutions[r]) for r in walk)
     zeros = _rudder_crossings(model, u_c, walk_pairs, 0.0)
     keep = walk if auto else sorted(set(targets))
-    rows = []
-    for r in keep:
-        un, vn, delta = solutions[r]
-        u, v = un * u_c, vn * u_c
-        rows.append({"r_deg_s": math.degrees(r) if auto else names[r], "rudder_deg": math.degrees(delta),
-                     "u_m_s": u, "v_m_s": v, "speed_m_s": math.hypot(u, v),
-                     "drift_deg": math.degrees(math.atan2(-v, u)),
-                     "stable": _is_stable(model, u_c, u, v, r, delta)})
+    turns = [(solutions[r][0] * u_c, solutions[r][1] * u_c, r, solutions[r][2]) for r in keep]
+    rows = [{"r_deg_s": math.degrees(r) if auto else names[r], "rudder_deg": math.degrees(delta),
+             "u_m_s": u, "v_m_s": v, "speed_m_s": math.hypot(u, v), "drift_deg": math.degrees(math.atan2(-v, u)),
+             "stable": stable}
+            for (u, v, r, delta), stable in zip(turns, _stable(model, u_c, turns))]
     points = pd.DataFrame(rows)
     return SteadyTurnCurve(points=points, folds=tuple(folds), zero_rudder_deg_s=zeros, speed_kn=float(speed_kn),
                            ship=ship, walk=walk_pairs)

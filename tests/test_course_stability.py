@@ -7,14 +7,15 @@ import numpy as np
 import pytest
 
 from maneuverlib import (
-                         InputError,
-                         cli,
-                         modified,
-                         pullout_test,
-                         reverse_spiral_test,
-                         spiral_test,
-                         steady_turn_curve,
-                         straight_run,
+    InputError,
+    cli,
+    modified,
+    pullout_test,
+    reverse_spiral_test,
+    spiral_test,
+    steady_turn,
+    steady_turn_curve,
+    straight_run,
 )
 from maneuverlib.linear import linear_model, nomoto, stability_index
 from maneuverlib.ship import default_ship_path, load_ship
@@ -66,6 +67,20 @@ def test_curve_is_s_shaped_with_an_unstable_middle_branch(curve):
     # the fold is where d delta / d r = 0: the rudder there is an extreme of the curve
     assert low.rudder_deg <= p.rudder_deg[p.r_deg_s.between(-0.2, 0.0)].min() + 1e-9
     assert high.rudder_deg >= p.rudder_deg[p.r_deg_s.between(0.0, 0.2)].max() - 1e-9
+
+
+def test_curve_solved_by_fsolve_alone_is_the_same_curve(curve, monkeypatch):
+    # Newton's chord steps from the secant start are the fast path; fsolve is the fallback. Both must
+    # find the same steady turns, folds and zero-rudder turns.
+    monkeypatch.setattr(steady_turn, "_newton", lambda residual, guess: None)
+    slow = steady_turn_curve(SHIP)
+    assert len(slow.points) == len(curve.points)
+    assert np.allclose(slow.points[["rudder_deg", "u_m_s", "v_m_s"]], curve.points[["rudder_deg", "u_m_s", "v_m_s"]],
+                       rtol=0, atol=1e-9)
+    assert (slow.points.stable == curve.points.stable).all()
+    assert np.allclose([(f.yaw_rate_deg_s, f.rudder_deg) for f in slow.folds],
+                       [(f.yaw_rate_deg_s, f.rudder_deg) for f in curve.folds], rtol=0, atol=1e-8)
+    assert np.allclose(slow.zero_rudder_deg_s, curve.zero_rudder_deg_s, rtol=0, atol=1e-10)
 
 
 def test_folds_are_extremes_of_the_rudder_to_high_precision(curve):
