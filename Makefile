@@ -43,8 +43,9 @@ lab: runtime
 
 # The fuzz suite runs in a process of its own: two of its properties fail when it shares a worker
 # with the other test files (they pass alone) - a leak of state between tests not yet found.
+# The browser latency figures (marked bench) are a measurement: `make bench BENCH_ARGS=--browser` takes them.
 test: venv
-	$(PY) -m pytest $(PYTEST_ARGS) --ignore=tests/test_fuzz.py
+	$(PY) -m pytest $(PYTEST_ARGS) -m "not bench" --ignore=tests/test_fuzz.py
 	$(PY) -m pytest -q tests/test_fuzz.py
 
 # The quick tier (CONTRIBUTING, "Running tests"): the library's unit tests, lint, types and the short
@@ -53,8 +54,9 @@ test: venv
 check: venv
 	$(PY) -m pytest -m "not slow and not browser" -q -n 2 --durations=5
 
-# Trials (with the ratio to the naive reference), explorers, spirals; BENCH_ARGS=--grading --site --profile add
-# nbgrader's autograde per student, the whole `make site` and a profile of the circle.
+# Trials (with the ratio to the naive reference), explorers, spirals; BENCH_ARGS=--grading --site --profile --browser
+# add nbgrader's autograde per student, the whole `make site`, a profile of the circle and the explorers' latency
+# in Chromium under load (tests/test_browser_latency.py, about 2.5 min).
 BENCH_ARGS ?=
 bench: venv
 	$(PY) benchmarks/bench.py $(BENCH_ARGS)

@@ -1,6 +1,6 @@
 """Benchmarks of the model, the trials, the explorers and the course tooling: `make bench`.
 
-    python benchmarks/bench.py [--profile] [--grading] [--site]
+    python benchmarks/bench.py [--profile] [--grading] [--site] [--browser]
 
 Reports medians of repeated timings - wall clock and, because the course's machines are shared,
 also the process's CPU time - and, for the circle and the zig-zag, the ratio to the naive reference
@@ -10,7 +10,9 @@ figures are the kernel side of one slider move: the trial, moving the artists an
 browser receives. The direct and reverse spirals come from benchmarks/bench_stability.py.
 
 ``--profile`` prints where a turning circle's time goes; ``--grading`` times nbgrader's autograde
-per student (about a minute); ``--site`` times the whole `make site` build (several minutes).
+per student (about a minute); ``--site`` times the whole `make site` build (several minutes);
+``--browser`` first runs tests/test_browser_latency.py (the explorers in Chromium, one core kept busy;
+about 2.5 minutes), whose table is printed at the end.
 """
 import argparse
 import contextlib
@@ -72,7 +74,8 @@ def explorer_updates(repeats=15):
     cases = [("run_explorer", explorers.RunExplorer, "rudder_deg"),
              ("variant_explorer", explorers.VariantExplorer, "Nv_scale"),
              ("circle_explorer", explorers.CircleExplorer, "rudder_deg"),
-             ("zigzag_explorer", explorers.ZigzagExplorer, "rudder_deg")]
+             ("zigzag_explorer", explorers.ZigzagExplorer, "rudder_deg"),
+             ("stability_explorer", explorers.StabilityExplorer, "Nv_scale")]
     out = {}
     for name, cls, key in cases:
         explorer = cls()
@@ -233,7 +236,18 @@ def main(argv=None):
     parser.add_argument("--profile", action="store_true", help="also profile the turning circle")
     parser.add_argument("--grading", action="store_true", help="also time nbgrader's autograde (about 1 min)")
     parser.add_argument("--site", action="store_true", help="also time the whole `make site` (minutes)")
+    parser.add_argument("--browser", action="store_true",
+                        help="first measure the explorers in Chromium under load (tests/test_browser_latency.py, "
+                             "about 2.5 min)")
     args = parser.parse_args(argv)
+    root = Path(__file__).resolve().parent.parent
+    if args.browser:   # before the rest: its busy core and browser would load the timings below
+        done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-rs", "-m", "bench",
+                               "tests/test_browser_latency.py"], cwd=root, capture_output=True, text=True)
+        print(f"tests/test_browser_latency.py: {done.stdout.strip().splitlines()[-1] if done.stdout.strip() else ''}")
+        if done.returncode != 0:
+            print(done.stdout[-3000:] + done.stderr[-2000:])
+            return 1
     print(f"load average (1, 5, 15 min): {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     figures, updates, rendering = run()
     for key, value in figures.items():
@@ -247,12 +261,12 @@ def main(argv=None):
     print("\ncourse stability (benchmarks/bench_stability.py)")
     for key, value in stability().items():
         print(f"  {key:<32} {value:10.4g}")
-    artifacts = Path(__file__).resolve().parent.parent / "artifacts"
+    artifacts = root / "artifacts"
     latency = artifacts / "browser_latency.txt"
     if latency.exists():   # written by tests/test_browser_latency.py (a real browser, under load)
         print(f"\nexplorers in the browser, last run of tests/test_browser_latency.py, ms\n{latency.read_text()}")
     else:
-        print("\nexplorers in the browser: run pytest tests/test_browser_latency.py for the figures")
+        print("\nexplorers in the browser: `make bench BENCH_ARGS=--browser` measures them")
     if args.grading:
         per_student, generate = autograde_per_student()
         print(f"\nnbgrader: generate_assignment {generate:.1f} s, autograde {per_student:.1f} s per student")

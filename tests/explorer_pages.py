@@ -1,6 +1,7 @@
 """What the browser tests do with an explorer on a page: open a lesson in the Lab and run it, press a
-slider's key and time the new plot, and measure the layout (nothing cut, verdicts above the fold,
+slider's key and time the new plot, drag a slider, and measure the layout (nothing cut, verdicts above the fold,
 type sizes) with the page's own geometry."""
+import math
 import statistics
 import time
 
@@ -63,6 +64,43 @@ FONTS_JS = """(el) => {
     }
     return found.sort((a, b) => a[0] - b[0]).slice(0, 12);
 }"""
+
+
+FRAMES_JS = """(el) => {
+    window.__frames = [];
+    const img = el.querySelector('img.explorer-plot');
+    new MutationObserver(() => window.__frames.push(performance.now())).observe(img, {attributes: true,
+                                                                                   attributeFilter: ['src']});
+}"""
+
+
+def measure_drag(page, explorer):
+    """Drag the main slider's handle for 1 s; return (frames, ms from release to the last frame, value)."""
+    explorer.evaluate(FRAMES_JS)
+    handle = explorer.locator(".widget-slider").first.locator(".noUi-handle")
+    track = explorer.locator(".widget-slider").first.locator(".noUi-base, .noUi-target").first
+    box, handle_box = track.bounding_box(), handle.bounding_box()
+    x0, y = handle_box["x"] + handle_box["width"] / 2, handle_box["y"] + handle_box["height"] / 2
+    x1 = box["x"] + (0.25 if x0 > box["x"] + box["width"] / 2 else 0.75) * box["width"]
+    page.mouse.move(x0, y)
+    page.mouse.down()
+    steps, started = 30, time.perf_counter()
+    for k in range(1, steps + 1):
+        page.mouse.move(x0 + (x1 - x0) * k / steps, y)
+        page.wait_for_timeout(max(0.0, 1e3 * (started + k / steps - time.perf_counter())))
+    released = page.evaluate("() => performance.now()")
+    page.mouse.up()
+    page.wait_for_timeout(1500)
+    frames = page.evaluate("() => window.__frames")
+    value = explorer.locator(".widget-readout").first.inner_text()
+    return len(frames), (max(frames) - released) if frames else float("inf"), value
+
+
+def assert_drags(page, explorer, name):
+    """Drag the main slider for 1 s; assert that it drew new plots and that a key press still answers."""
+    frames, after_ms, _ = measure_drag(page, explorer)
+    assert frames >= 1 and math.isfinite(after_ms), f"{name}: no new plot during a 1 s drag"
+    press(page, explorer, 0, "ArrowRight")   # raises (times out) if the explorer no longer answers
 
 
 def image(explorer):

@@ -6,12 +6,14 @@ runs its own copy of a lesson, moves the explorer's main sliders with the keyboa
 numbers are the library's and that the plot was redrawn, and then checks the layout: nothing cut or
 scrolling sideways, no label truncated, the verdict lines above the 720 px fold - in the notebook's
 type and again after the explorer's *projector* toggle, where no text may be under 16 px. It saves a
-screenshot of each mode to artifacts/ and prints the latencies (key press to new plot; the figures
-under load are test_browser_latency.py's). Without Chromium the tests skip - except on CI (CI=true).
+screenshot of each mode to artifacts/, drags the main slider for a second (new plots drawn, the
+explorer answers after) and prints the latencies (key press to new plot; the figures under load are
+test_browser_latency.py's, a measurement of `make bench`). Without Chromium the tests skip - except on CI (CI=true).
 """
 import nbformat
 import pytest
 from explorer_pages import (
+    assert_drags,
     assert_fits,
     assert_shows,
     assert_type_floor,
@@ -64,6 +66,7 @@ def drive(browser, lab, path, name, keys, first_expected, speed_index, second_ex
         _, text = press(page, explorer, speed_index, "ArrowRight")   # the speed slider: 15 -> 15.5 kn
         assert_shows(text, second_expected)
         check_layout_in_both_modes(page, explorer, name)
+        assert_drags(page, explorer, name)
     finally:
         page.close()
         lab.shutdown_kernels()
@@ -79,7 +82,7 @@ def test_run_explorer_in_lab(lab, browser):
 
 def test_variant_explorer_in_lab(lab, browser):
     # Lesson 05 takes long to run whole in the Lab: its explorer's cell alone, in a notebook beside it.
-    # The Nv slider (the first) starts at 1.0 with steps of 0.05: ArrowRight makes it 1.05; then Nr.
+    # The Nv slider (the first) starts at 1.0 with steps of 0.02: ArrowRight makes it 1.02; then Nr.
     lesson = nbformat.read(lab.served / "notebooks" / "05_sideslip_penalty.ipynb", as_version=4)
     cell = next(c for c in lesson.cells if c.cell_type == "code" and "VariantExplorer(" in c.source)
     notebook = nbformat.v4.new_notebook(metadata=lesson.metadata)
@@ -87,8 +90,8 @@ def test_variant_explorer_in_lab(lab, browser):
                                                 "from maneuverlib.ship import default_ship\n\nship = default_ship()"),
                       nbformat.v4.new_code_cell(cell.source)]
     ship = default_ship()
-    nv = variants.trial_metrics(modified(ship, scale={"Nv": 1.05}))
-    nv_nr = variants.trial_metrics(modified(ship, scale={"Nv": 1.05, "Nr": 1.05}))
+    nv = variants.trial_metrics(modified(ship, scale={"Nv": 1.02}))
+    nv_nr = variants.trial_metrics(modified(ship, scale={"Nv": 1.02, "Nr": 1.02}))
     drive(browser, lab, lab.write("05_variant_explorer", notebook), "variant_explorer",
           ("ArrowRight", "ArrowLeft"), [fmt(nv["tactical_diameter_L"], 2), fmt(nv["overshoot_1_deg"], 1)], 1,
           [fmt(nv_nr["tactical_diameter_L"], 2), fmt(nv_nr["overshoot_1_deg"], 1)])

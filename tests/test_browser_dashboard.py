@@ -38,7 +38,7 @@ PER_PAGE_WARNINGS = ("not trusted", "without encryption", "_xsrf")
 
 def test_dashboard_starts_warm_fits_follows_the_sliders_and_cleans_up(dashboard, browser):
     ship = default_ship()
-    variant = variants.trial_metrics(modified(ship, scale={"Nv": 1.05}))
+    variant = variants.trial_metrics(modified(ship, scale={"Nv": 1.02}))
     circle = circle_test(rudder_deg=34, duration_s=_circle_duration(15.0)).metrics
     zigzag = zigzag_test(rudder_deg=11, heading_deg=10, reversals=3).metrics
     run = straight_run(rudder_deg=0.01).metrics

@@ -12,7 +12,10 @@ to Chromium and polls the page for the new plot) adds 25-70 ms on a loaded machi
 sees; it is recorded beside (``harness_*``), not held to the bars.
 
 The figures, with the load average at each measurement and the bars each explorer misses, go to
-artifacts/browser_latency.json and .txt, which `make bench` prints. The bars are reported, not
+artifacts/browser_latency.json and .txt, which `make bench` prints. It is a measurement, marked
+``bench``: `make bench BENCH_ARGS=--browser` runs it (about 2.5 min, a core kept busy all along),
+`make test` does not - that every explorer answers presses and a drag and still answers after is
+asserted by the Lab's browser tests (tests/test_browser.py, test_browser_stability.py). The bars are reported, not
 asserted: how fast a press is answered depends on everything else the machine runs (CI's 2 cores
 run the suite's other worker beside this test and the busy process), and a suite that passes or
 fails with the load would be a timed unit test. What is asserted is that every explorer answered
@@ -29,11 +32,11 @@ import time
 import nbformat
 import pytest
 from browser_session import ARTIFACTS
-from explorer_pages import image, open_and_run_all, press, to_top
+from explorer_pages import image, measure_drag, open_and_run_all, press, to_top
 
 from maneuverlib.teach.explorers import ALL
 
-pytestmark = [pytest.mark.browser, pytest.mark.slow]
+pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.bench]
 
 ROUNDS, PRESSES = 3, 8
 MEDIAN_MS, P95_MS, DRAG_FRAMES, AFTER_RELEASE_MS = 120.0, 250.0, 8, 300.0
@@ -58,14 +61,6 @@ LOADED_JS = """([img, old]) => {
     const key = p.keys.filter(k => k <= load[0]).pop();
     return key === undefined ? null : load[0] - key;
 }"""
-FRAMES_JS = """(el) => {
-    window.__frames = [];
-    const img = el.querySelector('img.explorer-plot');
-    new MutationObserver(() => window.__frames.push(performance.now())).observe(img, {attributes: true,
-                                                                                   attributeFilter: ['src']});
-}"""
-
-
 def percentile(values, q):
     """Return the q-th percentile (0-100) of values, linearly interpolated."""
     ordered = sorted(values)
@@ -101,28 +96,6 @@ def measure_presses(page, explorer, keys):
             times.append(timed_press(page, explorer, keys[k % 2]))
         page.wait_for_timeout(300)
     return times
-
-
-def measure_drag(page, explorer):
-    """Drag the main slider's handle for 1 s; return (frames, ms from release to the last frame, value)."""
-    explorer.evaluate(FRAMES_JS)
-    handle = explorer.locator(".widget-slider").first.locator(".noUi-handle")
-    track = explorer.locator(".widget-slider").first.locator(".noUi-base, .noUi-target").first
-    box, handle_box = track.bounding_box(), handle.bounding_box()
-    x0, y = handle_box["x"] + handle_box["width"] / 2, handle_box["y"] + handle_box["height"] / 2
-    x1 = box["x"] + (0.25 if x0 > box["x"] + box["width"] / 2 else 0.75) * box["width"]
-    page.mouse.move(x0, y)
-    page.mouse.down()
-    steps, started = 30, time.perf_counter()
-    for k in range(1, steps + 1):
-        page.mouse.move(x0 + (x1 - x0) * k / steps, y)
-        page.wait_for_timeout(max(0.0, 1e3 * (started + k / steps - time.perf_counter())))
-    released = page.evaluate("() => performance.now()")
-    page.mouse.up()
-    page.wait_for_timeout(1500)
-    frames = page.evaluate("() => window.__frames")
-    value = explorer.locator(".widget-readout").first.inner_text()
-    return len(frames), (max(frames) - released) if frames else float("inf"), value
 
 
 def measure(page, explorer, name, where, keys):

@@ -6,7 +6,7 @@ plot), then check the layout in both modes (test_browser.check_layout_in_both_mo
 Skips without Chromium, fails on CI (CI=true) as the other browser tests do.
 """
 import pytest
-from explorer_pages import assert_shows, fmt, latencies, open_and_run_all, press, report
+from explorer_pages import assert_drags, assert_shows, fmt, latencies, open_and_run_all, press, report
 from test_browser import check_layout_in_both_modes
 
 from maneuverlib import modified, steady_turn_curve
@@ -38,6 +38,7 @@ def test_stability_explorer_follows_the_nr_slider(lab, browser):
         assert_shows(text, _readout(scaled) + ["Nr × 1.10"])
         report(f"{NOTEBOOK} (stability_explorer) in the Lab", times, explorer)
         check_layout_in_both_modes(page, explorer, "stability_explorer")
+        assert_drags(page, explorer, "stability_explorer")
     finally:
         page.close()
         lab.shutdown_kernels()

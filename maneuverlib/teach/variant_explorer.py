@@ -36,7 +36,7 @@ class VariantExplorer(Explorer):
     def make_controls(self):
         controls = {f"off_{group}": ui.checkbox(f"{GROUP_NAMES[group]} off") for group in GROUP_NAMES}
         for name in self.scaled:
-            controls[f"{name}_scale"] = ui.slider(f"scale {name}", 1.0, 0.5, 1.5, 0.05, "", ".2f")
+            controls[f"{name}_scale"] = ui.slider(f"scale {name}", 1.0, 0.5, 1.5, 0.02, "", ".2f")
         controls["mass_scale"] = ui.slider("scale m′, Iz′", 1.0, 0.7, 1.3, 0.05, "", ".2f")
         return controls
 
