@@ -3,8 +3,15 @@
 With a second process keeping one core busy (a Python busy loop, started by the test), each explorer
 (04-08) in the Lab (one notebook showing all five, file browser open) and in the dashboard takes
 24 key presses on its main slider in three rounds of 8, and one 1 s mouse drag of that slider. The
-bars: median <= 120 ms, 95th percentile <= 250 ms, the first press no slower than the 95th
-percentile of the rest, >= 8 frames during the drag and its last frame within 300 ms of the release.
+bars: median <= 120 ms, 95th percentile <= 250 ms, the first press no slower than the rest, >= 8
+frames during the drag and its last frame within 300 ms of the release.
+
+"The first press no slower than the rest" is judged over the ten views together: the median of their
+ten first presses must not exceed the median of their 95th percentiles, and no first press may pass
+the 250 ms bar. One press against its own view's 95th percentile would fail two runs in five by
+chance alone (ten views, each first press above its p95 one time in twenty even when first presses
+are no slower at all: 1 - 0.95^10 = 0.40); a cold start - a first press slower in most views - still
+fails.
 
 A press is timed in the page, from the key event's time stamp to the ``load`` event of the plot it
 brought (the new PNG decoded, ready to paint). The test's own round trip (Playwright sends the key
@@ -24,6 +31,7 @@ every press with a new plot, drew frames during the drag and still answers after
 import json
 import math
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -72,7 +80,8 @@ def percentile(values, q):
 
 def timed_press(page, explorer, key):
     """Press key on the explorer's main slider; return (ms in the page from the key event to the new
-    plot loaded, ms of the test's round trip from sending the key to seeing that plot)."""
+    plot loaded, ms of the test's round trip from sending the key to seeing that plot, ms of the
+    kernel's update)."""
     plot = image(explorer)
     old_src = plot.get_attribute("src")
     explorer.locator(".widget-slider").first.locator(".noUi-handle").focus()
@@ -80,11 +89,13 @@ def timed_press(page, explorer, key):
     page.keyboard.press(key)
     latency = page.wait_for_function(LOADED_JS, arg=[plot.element_handle(), old_src], polling="raf", timeout=30_000)
     harness_ms = 1e3 * (time.perf_counter() - started)
-    return latency.json_value(), harness_ms
+    status = explorer.locator(".explorer-status").inner_text()   # "updated in N ms": the kernel's own update
+    return latency.json_value(), harness_ms, float(re.search(r"updated in (\d+) ms", status).group(1))
 
 
 def measure_presses(page, explorer, keys):
-    """Return the latencies (page ms, harness ms) of ROUNDS x PRESSES key presses, the explorer's first one first."""
+    """Return the latencies (page ms, harness ms, kernel ms) of ROUNDS x PRESSES key presses, the
+    explorer's first one first."""
     explorer.evaluate(PRESSES_JS)
     # As a class's instructor does: the slider is clicked (focused; the Lab makes its cell the active one),
     # then keys are pressed - not in the same millisecond.
@@ -104,7 +115,7 @@ def measure(page, explorer, name, where, keys):
     image(explorer).wait_for()
     load = os.getloadavg()[0]
     pairs = measure_presses(page, explorer, keys)
-    times, harness = [p[0] for p in pairs], [p[1] for p in pairs]
+    times, harness, kernel = [p[0] for p in pairs], [p[1] for p in pairs], [p[2] for p in pairs]
     frames, after_ms, value = measure_drag(page, explorer)
     final_ms, text = press(page, explorer, 0, keys[0])   # still answering after the drag
     return {"explorer": name, "where": where, "load_average": round(load, 2), "presses": len(times),
@@ -112,6 +123,7 @@ def measure(page, explorer, name, where, keys):
             "max_ms": round(max(times), 1), "first_ms": round(times[0], 1),
             "harness_median_ms": round(statistics.median(harness), 1),
             "harness_p95_ms": round(percentile(harness, 95), 1), "harness_first_ms": round(harness[0], 1),
+            "kernel_median_ms": statistics.median(kernel), "kernel_first_ms": kernel[0],
             "drag_frames": frames, "last_frame_after_release_ms": round(after_ms, 1),
             "kernel_last_update": explorer.locator(".explorer-status").inner_text(), "final_value": value,
             "metrics_after": text[:80], "after_drag_press_ms": round(1e3 * final_ms, 1)}
@@ -128,12 +140,14 @@ def record(figures, note, missed):
     (ARTIFACTS / "browser_latency.json").write_text(json.dumps({"note": note, "figures": figures, "missed": missed},
                                                                indent=1))
     lines = [note, f"{'where':<10} {'explorer':<18} {'load':>5} {'median':>7} {'p95':>6} {'max':>6} {'first':>6} "
-             f"{'frames':>6} {'after release':>13}   harness: {'median':>6} {'p95':>5} {'first':>5}"]
+             f"{'frames':>6} {'after release':>13}   harness: {'median':>6} {'p95':>5} {'first':>5}"
+             f"   kernel: {'median':>6} {'first':>5}"]
     lines += [f"{f['where']:<10} {f['explorer']:<18} {f['load_average']:5.1f} {f['median_ms']:7.0f} {f['p95_ms']:6.0f} "
               f"{f['max_ms']:6.0f} {f['first_ms']:6.0f} {f['drag_frames']:6d} {f['last_frame_after_release_ms']:13.0f}"
               f"            {f['harness_median_ms']:6.0f} {f['harness_p95_ms']:5.0f} {f['harness_first_ms']:5.0f}"
+              f"           {f['kernel_median_ms']:6.0f} {f['kernel_first_ms']:5.0f}"
               for f in figures]
-    lines += [f"bars missed ({len(missed)}):"] + [f"  {m}" for m in missed]
+    lines += [first_press_summary(figures), f"bars missed ({len(missed)}):"] + [f"  {m}" for m in missed]
     (ARTIFACTS / "browser_latency.txt").write_text("\n".join(lines) + "\n")
     print("\n" + "\n".join(lines))
 
@@ -147,13 +161,24 @@ def failures(figures):
             missed.append(f"{name}: median {f['median_ms']} ms > {MEDIAN_MS}")
         if f["p95_ms"] > P95_MS:
             missed.append(f"{name}: p95 {f['p95_ms']} ms > {P95_MS}")
-        if f["first_ms"] > max(f["p95_ms"], MEDIAN_MS):
-            missed.append(f"{name}: first press {f['first_ms']} ms slower than the p95 {f['p95_ms']} ms")
+        if f["first_ms"] > P95_MS:
+            missed.append(f"{name}: first press {f['first_ms']} ms > {P95_MS}")
         if f["drag_frames"] < DRAG_FRAMES:
             missed.append(f"{name}: {f['drag_frames']} frames in a 1 s drag < {DRAG_FRAMES}")
         if f["last_frame_after_release_ms"] > AFTER_RELEASE_MS:
             missed.append(f"{name}: last frame {f['last_frame_after_release_ms']} ms after release")
+    firsts, p95s = statistics.median(f["first_ms"] for f in figures), statistics.median(f["p95_ms"] for f in figures)
+    if firsts > p95s:
+        missed.append(f"first presses: median {firsts} ms slower than the views' median p95 {p95s} ms")
     return missed
+
+
+def first_press_summary(figures):
+    """Return a line comparing the first presses with all presses (medians over the views)."""
+    firsts, medians = [f["first_ms"] for f in figures], [f["median_ms"] for f in figures]
+    return (f"first presses: median {statistics.median(firsts):.0f} ms (range {min(firsts):.0f}-{max(firsts):.0f}); "
+            f"the views' medians: median {statistics.median(medians):.0f} ms; "
+            f"the views' p95: median {statistics.median(f['p95_ms'] for f in figures):.0f} ms")
 
 
 def all_explorers_notebook():

@@ -382,7 +382,8 @@ def png_rgb(rgba, width, height):
     """
     rows = np.empty((height, 1 + 3 * width), dtype=np.uint8)
     rows[:, 0] = 0   # filter type 0 (none) for every row
-    rows[:, 1:] = np.asarray(rgba).reshape(height, width, 4)[:, :, :3].reshape(height, 3 * width)
+    # one strided copy of R, G, B into the rows (a view of them shaped as pixels), alpha left out
+    rows[:, 1:].reshape(height, width, 3)[...] = np.asarray(rgba).reshape(height, width, 4)[:, :, :3]
     header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8-bit RGB, deflate, no interlace
     return (b"\x89PNG\r\n\x1a\n" + _png_chunk(b"IHDR", header) + _png_chunk(b"IDAT", zlib.compress(rows, 1))
             + _png_chunk(b"IEND", b""))
