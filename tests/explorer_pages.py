@@ -9,7 +9,7 @@ from browser_session import ARTIFACTS, VIEWPORT
 
 from maneuverlib.teach.controls import FONT_PT, PRESENT_MIN_PX
 
-MOVES = 20
+MOVES = 6   # each answered with a new plot; the latency under load is measured by `make bench`
 FOLD_PX = VIEWPORT["height"]
 
 # The page's geometry of one explorer (el = its .maneuver-explorer box).

@@ -54,7 +54,7 @@ def check_layout_in_both_modes(page, explorer, name):
 
 
 def drive(browser, lab, path, name, keys, first_expected, speed_index, second_expected):
-    """Run a lesson copy, move its first slider (20 times, then once more) and the speed slider;
+    """Run a lesson copy, move its first slider (six times, then once more) and the speed slider;
     check the numbers after each, then the layout in both modes."""
     page = browser.new_page()
     try:

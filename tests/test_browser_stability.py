@@ -33,7 +33,7 @@ def test_stability_explorer_follows_the_nr_slider(lab, browser):
     try:
         explorer = open_and_run_all(page, lab, lab.copy(NOTEBOOK))
         assert_shows(explorer.locator(".explorer-metrics").inner_text(), _readout(default))
-        times = latencies(page, explorer, 0, ("ArrowRight", "ArrowLeft"))   # 20 moves: back at 1.0
+        times = latencies(page, explorer, 0, ("ArrowRight", "ArrowLeft"))   # six moves: back at 1.0
         _, text = press(page, explorer, 0, "ArrowRight")
         assert_shows(text, _readout(scaled) + ["Nr × 1.10"])
         report(f"{NOTEBOOK} (stability_explorer) in the Lab", times, explorer)
