@@ -6,12 +6,11 @@ With a second process keeping one core busy (a Python busy loop, started by the 
 bars: median <= 120 ms, 95th percentile <= 250 ms, the first press no slower than the rest, >= 8
 frames during the drag and its last frame within 300 ms of the release.
 
-"The first press no slower than the rest" is judged over the ten views together: the median of their
-ten first presses must not exceed the median of their 95th percentiles, and no first press may pass
-the 250 ms bar. One press against its own view's 95th percentile would fail two runs in five by
-chance alone (ten views, each first press above its p95 one time in twenty even when first presses
-are no slower at all: 1 - 0.95^10 = 0.40); a cold start - a first press slower in most views - still
-fails.
+"The first press no slower than the rest" is judged over the ten views together, by a sign test: it
+fails when the first press is slower than its view's median in 9 or more of the 10 views (a chance of
+11 in 1024 when first presses are no slower at all), or when any first press passes the 250 ms bar. One
+press held to its own view's 95th percentile would fail two runs in five by chance alone (1 - 0.95^10),
+and would still miss a first press that is always a little slow.
 
 A press is timed in the page, from the key event's time stamp to the ``load`` event of the plot it
 brought (the new PNG decoded, ready to paint). The test's own round trip (Playwright sends the key
@@ -167,18 +166,20 @@ def failures(figures):
             missed.append(f"{name}: {f['drag_frames']} frames in a 1 s drag < {DRAG_FRAMES}")
         if f["last_frame_after_release_ms"] > AFTER_RELEASE_MS:
             missed.append(f"{name}: last frame {f['last_frame_after_release_ms']} ms after release")
-    firsts, p95s = statistics.median(f["first_ms"] for f in figures), statistics.median(f["p95_ms"] for f in figures)
-    if firsts > p95s:
-        missed.append(f"first presses: median {firsts} ms slower than the views' median p95 {p95s} ms")
+    slower = sum(f["first_ms"] > f["median_ms"] for f in figures)
+    if len(figures) >= 10 and slower >= len(figures) - 1:
+        missed.append(f"first presses: slower than their view's median in {slower} of {len(figures)} views")
     return missed
 
 
 def first_press_summary(figures):
-    """Return a line comparing the first presses with all presses (medians over the views)."""
+    """Return a line comparing the first presses with the rest: in how many views slower than the median."""
     firsts, medians = [f["first_ms"] for f in figures], [f["median_ms"] for f in figures]
-    return (f"first presses: median {statistics.median(firsts):.0f} ms (range {min(firsts):.0f}-{max(firsts):.0f}); "
-            f"the views' medians: median {statistics.median(medians):.0f} ms; "
-            f"the views' p95: median {statistics.median(f['p95_ms'] for f in figures):.0f} ms")
+    slower = sum(a > b for a, b in zip(firsts, medians))
+    kernel = sum(f["kernel_first_ms"] > f["kernel_median_ms"] for f in figures)
+    return (f"first presses: median {statistics.median(firsts):.0f} ms (range {min(firsts):.0f}-{max(firsts):.0f}), "
+            f"slower than their view's median in {slower} of {len(figures)} views (the kernel's update in "
+            f"{kernel}); the views' medians: median {statistics.median(medians):.0f} ms")
 
 
 def all_explorers_notebook():
