@@ -14,8 +14,9 @@ LOG    := $(VENV)/install.log
 RUNTIME_STAMP := $(VENV)/.runtime-stamp
 TEST_STAMP    := $(VENV)/.test-stamp
 # The test command of the README and of CI: files spread over 2 workers, each file on one worker
-# (nbval runs a notebook's cells in one kernel), and the slowest tests listed at the end.
-PYTEST_ARGS ?= -n 2 --dist loadfile --durations=15
+# (nbval runs a notebook's cells in one kernel), in the suite's own order (tests/suite_plugin.py: the
+# longest files first), and the slowest tests listed at the end.
+PYTEST_ARGS ?= -n 2 --dist loadfile --no-loadscope-reorder --durations=15
 
 .PHONY: lab test check venv runtime lock bench student report site demo hub wheel clean
 

@@ -47,6 +47,12 @@ SLOW = {
                                  "test_direct_spiral_does_not_move_with_tighter_integration",
                                  "test_cli_reverse_spiral", "test_cli_spiral_json"),
 }
+# The longest test files, longest first (pytest --durations, December 2026): handed out first, the
+# longest-processing-time-first rule, so that no long file starts last beside an idle worker.
+LONGEST_FIRST = ("test_nbgrader.py", "test_binder.py", "test_browser.py", "test_student.py",
+                 "test_browser_dashboard.py", "test_hub.py", "test_explorers.py", "test_claims.py",
+                 "test_figures.py", "test_wheel.py", "test_site.py", "test_workspace.py",
+                 "test_browser_stability.py", "test_notebooks_committed_clean.py")
 RUN_VARIABLE = "MANEUVERLIB_TEST_RUN"     # the same name as in tests/executed.py (which imports no pytest)
 
 
@@ -80,13 +86,17 @@ def pytest_ignore_collect(collection_path, config):
 
 
 def pytest_collection_modifyitems(items):
-    """Mark the tests that SLOW lists as slow, and put the notebook runs first: each is one long item
-    (a kernel), so on 2 workers it runs beside the many short tests instead of alone at the end."""
+    """Mark the tests that SLOW lists as slow, and order the run for 2 workers: the notebook runs
+    first (each is one long item, a kernel, and its executed copy then serves the tests that read it),
+    then the files of LONGEST_FIRST, then the rest as collected. The Makefile passes
+    ``--no-loadscope-reorder``: xdist's own order (the files with the most tests first) handed the
+    long one-test files out last, and one worker ran them alone while the other waited."""
     for item in items:
         names = SLOW.get(item.path.name)
         if names is not None and (not names or item.name.startswith(names)):
             item.add_marker(pytest.mark.slow)
-    items.sort(key=lambda item: not isinstance(item, NotebookRun))
+    rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: (not isinstance(item, NotebookRun), rank.get(item.path.name, len(rank))))
 
 
 def pytest_sessionfinish(session):
