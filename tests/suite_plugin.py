@@ -88,7 +88,8 @@ def pytest_ignore_collect(collection_path, config):
 def pytest_collection_modifyitems(items):
     """Mark the tests that SLOW lists as slow, and order the run for 2 workers: the notebook runs
     first (each is one long item, a kernel, and its executed copy then serves the tests that read it),
-    then the files of LONGEST_FIRST, then the rest as collected. The Makefile passes
+    then the files of LONGEST_FIRST, then the rest as collected - and the files of the shared browser
+    after all others, in the same order among themselves. The Makefile passes
     ``--no-loadscope-reorder``: xdist's own order (the files with the most tests first) handed the
     long one-test files out last, and one worker ran them alone while the other waited."""
     for item in items:
@@ -96,7 +97,12 @@ def pytest_collection_modifyitems(items):
         if names is not None and (not names or item.name.startswith(names)):
             item.add_marker(pytest.mark.slow)
     rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
-    items.sort(key=lambda item: (not isinstance(item, NotebookRun), rank.get(item.path.name, len(rank))))
+    # The files that use the worker's shared browser go last: while that browser lives, Playwright's
+    # sync API leaves its event loop set as the running loop of the thread, so a later test of the
+    # same worker that calls asyncio.run() (a notebook run) or starts a Playwright of its own fails.
+    shared_browser = {item.path for item in items if "browser" in getattr(item, "fixturenames", ())}
+    items.sort(key=lambda item: (not isinstance(item, NotebookRun), item.path in shared_browser,
+                                 rank.get(item.path.name, len(rank))))
 
 
 def pytest_sessionfinish(session):
