@@ -112,8 +112,8 @@ def _newton(residual, guess):
         step = [row[0] * f[0] + row[1] * f[1] + row[2] * f[2] for row in inverse]
         x = [xk - sk for xk, sk in zip(x, step)]
         f = residual(x)
-        if max(abs(sk) for sk in step) < NEWTON_XTOL:
-            return np.array(x) if max(abs(fk) for fk in f) <= RESIDUAL_TOL and x[0] > 0 else None
+        if all(abs(sk) < NEWTON_XTOL for sk in step):   # all(): a NaN never passes, max() may skip it
+            return np.array(x) if all(abs(fk) <= RESIDUAL_TOL for fk in f) and x[0] > 0 else None
     return None
 
 
@@ -156,13 +156,19 @@ def _continue(model, u_c, side, magnitudes, max_rudder_rad, auto):
     far = math.radians(AUTO_LIMIT_DEG_S) if auto else max(magnitudes, default=0.0)
     # at most 0.005 deg/s (the step that follows the curve's bend at high speed) and CURVE_STEP_PRIME in r'
     step = min(CURVE_STEP_PRIME * u_c / model.ship.L_m, math.radians(CURVE_MAX_STEP_DEG_S))
-    grid = np.union1d(np.arange(0.0, far + 1e-15, step), magnitudes)
+    grid = np.arange(0.0, far + 1e-15, step)
+    if len(magnitudes):
+        # An asked rate within rounding of a grid point replaces it: two points 1e-19 rad/s apart would
+        # make the secant below divide the solver's rounding by their gap.
+        near = np.min(np.abs(grid[:, None] - np.asarray(magnitudes)[None, :]), axis=1) <= 1e-9 * step
+        grid = np.union1d(grid[~near], magnitudes)
     found, guess = {}, np.array([1.0, 0.0, 0.0])
     for magnitude in grid:
         r = side * float(magnitude)
         if len(found) >= 2:  # start on the secant through the last two solutions: fewer solver steps
             (r_1, x_1), (r_2, x_2) = list(found.items())[-2:]
-            guess = x_2 + (x_2 - x_1) * (r - r_2) / (r_2 - r_1)
+            if abs(r_2 - r_1) > 1e-3 * step:  # (two asked rates closer than that: the last solution)
+                guess = x_2 + (x_2 - x_1) * (r - r_2) / (r_2 - r_1)
         solution = _solve_steady(model, u_c, r, guess)
         if solution is None or abs(solution[2]) > max_rudder_rad:
             if auto:
@@ -274,8 +280,11 @@ def steady_turn_curve(ship: Ship | None = None, speed_kn: float = 15.0,
     sol_walk = [solutions[r] for r in walk]
     delta_walk = np.array([s[2] for s in sol_walk])
     folds = []
+    # the slope's sign between walked points; a change of delta within rounding (two asked rates very
+    # close together) has none, so it makes no fold
     slope = np.diff(delta_walk)
-    for k in np.flatnonzero(np.sign(slope[:-1]) * np.sign(slope[1:]) < 0):
+    sign = np.where(np.abs(slope) > 1e-12, np.sign(slope), 0.0)
+    for k in np.flatnonzero(sign[:-1] * sign[1:] < 0):
         folds.append(_fold_between(model, u_c, r_walk[k], r_walk[k + 2], sol_walk[k + 1]))
     walk_pairs = tuple((r, solutions[r]) for r in walk)
     zeros = _rudder_crossings(model, u_c, walk_pairs, 0.0)

@@ -83,6 +83,21 @@ def test_curve_solved_by_fsolve_alone_is_the_same_curve(curve, monkeypatch):
     assert np.allclose(slow.zero_rudder_deg_s, curve.zero_rudder_deg_s, rtol=0, atol=1e-10)
 
 
+@pytest.mark.parametrize("speed_kn", [15.0, 25.0])
+def test_every_asked_yaw_rate_on_the_walks_grid_is_solved_as_the_walk_solves_it(curve, speed_kn):
+    # An asked rate converts to radians within an ulp of a grid point of the walk: the two must not be
+    # kept side by side (the secant start divided rounding by their gap, and a false fold was found).
+    walk = curve if speed_kn == 15.0 else steady_turn_curve(SHIP, speed_kn=speed_kn)
+    by_rate = dict(zip(walk.points.r_deg_s.round(6), walk.points.rudder_deg))
+    for rate in np.round(np.arange(-0.2, 0.2001, 0.005), 3).tolist():
+        asked = steady_turn_curve(SHIP, speed_kn=speed_kn, yaw_rates_deg_s=[rate])
+        assert asked.points.r_deg_s.tolist() == [rate]
+        if round(rate, 6) in by_rate:
+            assert abs(asked.points.rudder_deg[0] - by_rate[round(rate, 6)]) < 1e-8, rate
+    pair = steady_turn_curve(SHIP, speed_kn=speed_kn, yaw_rates_deg_s=[0.015, 0.2])
+    assert np.allclose(pair.points.rudder_deg, [by_rate[0.015], by_rate[0.2]], rtol=0, atol=1e-8)
+
+
 def test_folds_are_extremes_of_the_rudder_to_high_precision(curve):
     for fold in curve.folds:
         near = steady_turn_curve(SHIP, yaw_rates_deg_s=[fold.yaw_rate_deg_s - 1e-3, fold.yaw_rate_deg_s + 1e-3])
