@@ -46,6 +46,12 @@ from maneuverlib.teach.explorers import ALL
 pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.bench]
 
 ROUNDS, PRESSES = 3, 8
+# The renderer's main-thread work per press (it shares the free core with the kernel): figure key ->
+# (Chromium's counter, scale to ms or count). The harness's polling for the new plot is in it, alike
+# in the Lab and the dashboard.
+RENDERER = {"task_ms": ("TaskDuration", 1e3), "script_ms": ("ScriptDuration", 1e3),
+            "layout_ms": ("LayoutDuration", 1e3), "style_ms": ("RecalcStyleDuration", 1e3),
+            "layouts": ("LayoutCount", 1), "style_recalcs": ("RecalcStyleCount", 1)}
 MEDIAN_MS, P95_MS, DRAG_FRAMES, AFTER_RELEASE_MS = 120.0, 250.0, 8, 300.0
 # The main slider's first key of each explorer (away from an end of its range), in ALL's order.
 KEYS = {"RunExplorer": ("ArrowRight", "ArrowLeft"), "VariantExplorer": ("ArrowRight", "ArrowLeft"),
@@ -92,6 +98,11 @@ def timed_press(page, explorer, key):
     return latency.json_value(), harness_ms, float(re.search(r"updated in (\d+) ms", status).group(1))
 
 
+def renderer_metrics(cdp):
+    """Return Chromium's performance counters of the page (seconds and counts since it opened)."""
+    return {m["name"]: m["value"] for m in cdp.send("Performance.getMetrics")["metrics"]}
+
+
 def measure_presses(page, explorer, keys):
     """Return the latencies (page ms, harness ms, kernel ms) of ROUNDS x PRESSES key presses, the
     explorer's first one first."""
@@ -113,7 +124,12 @@ def measure(page, explorer, name, where, keys):
     to_top(page, explorer)
     image(explorer).wait_for()
     load = os.getloadavg()[0]
+    cdp = page.context.new_cdp_session(page)   # the renderer's own counters (Chromium's DevTools protocol)
+    cdp.send("Performance.enable")
+    before = renderer_metrics(cdp)
     pairs = measure_presses(page, explorer, keys)
+    after = renderer_metrics(cdp)
+    cdp.detach()
     times, harness, kernel = [p[0] for p in pairs], [p[1] for p in pairs], [p[2] for p in pairs]
     frames, after_ms, value = measure_drag(page, explorer)
     final_ms, text = press(page, explorer, 0, keys[0])   # still answering after the drag
@@ -123,6 +139,8 @@ def measure(page, explorer, name, where, keys):
             "harness_median_ms": round(statistics.median(harness), 1),
             "harness_p95_ms": round(percentile(harness, 95), 1), "harness_first_ms": round(harness[0], 1),
             "kernel_median_ms": statistics.median(kernel), "kernel_first_ms": kernel[0],
+            **{f"page_{key}_per_press": round(scale * (after[name] - before[name]) / len(pairs), 1)
+               for key, (name, scale) in RENDERER.items()},
             "drag_frames": frames, "last_frame_after_release_ms": round(after_ms, 1),
             "kernel_last_update": explorer.locator(".explorer-status").inner_text(), "final_value": value,
             "metrics_after": text[:80], "after_drag_press_ms": round(1e3 * final_ms, 1)}
@@ -146,7 +164,14 @@ def record(figures, note, missed):
               f"            {f['harness_median_ms']:6.0f} {f['harness_p95_ms']:5.0f} {f['harness_first_ms']:5.0f}"
               f"           {f['kernel_median_ms']:6.0f} {f['kernel_first_ms']:5.0f}"
               for f in figures]
-    lines += [first_press_summary(figures), f"bars missed ({len(missed)}):"] + [f"  {m}" for m in missed]
+    lines += [first_press_summary(figures), "the page's main thread per press (ms; counts):",
+              f"{'where':<10} {'explorer':<18} {'task':>6} {'script':>6} {'layout':>6} {'style':>6} "
+              f"{'layouts':>7} {'styles':>6}"]
+    lines += [f"{f['where']:<10} {f['explorer']:<18} {f['page_task_ms_per_press']:6.1f} "
+              f"{f['page_script_ms_per_press']:6.1f} {f['page_layout_ms_per_press']:6.1f} "
+              f"{f['page_style_ms_per_press']:6.1f} {f['page_layouts_per_press']:7.1f} "
+              f"{f['page_style_recalcs_per_press']:6.1f}" for f in figures]
+    lines += [f"bars missed ({len(missed)}):"] + [f"  {m}" for m in missed]
     (ARTIFACTS / "browser_latency.txt").write_text("\n".join(lines) + "\n")
     print("\n" + "\n".join(lines))
 
