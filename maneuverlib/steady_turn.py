@@ -91,6 +91,17 @@ def _scaled_residual(model, u_c, r):
     return residual
 
 
+def _jacobian(func, x, f0, steps):
+    """Return the 3x3 forward-difference Jacobian of func (a list of 3 floats -> 3 floats) at x, where
+    func(x) = f0, with steps[k] the step of x[k]."""
+    jacobian = np.empty((3, 3))
+    for k, h in enumerate(steps):
+        moved = list(x)
+        moved[k] += h
+        jacobian[:, k] = np.subtract(func(moved), f0) / h
+    return jacobian
+
+
 def _newton(residual, guess):
     """Return the root of residual near guess by Newton's method (chord: one Jacobian), or None.
 
@@ -99,13 +110,8 @@ def _newton(residual, guess):
     """
     x = [float(g) for g in guess]
     f = residual(x)
-    jacobian = np.empty((3, 3))
-    for k in range(3):
-        moved = list(x)
-        moved[k] += NEWTON_STEP
-        jacobian[:, k] = np.subtract(residual(moved), f) / NEWTON_STEP
     try:
-        inverse = np.linalg.inv(jacobian).tolist()
+        inverse = np.linalg.inv(_jacobian(residual, x, f, (NEWTON_STEP,) * 3)).tolist()
     except np.linalg.LinAlgError:
         return None
     for _ in range(NEWTON_ITERATIONS):
@@ -136,12 +142,9 @@ def _stable(model, u_c, turns):
     steps = (1e-6 * u_c, 1e-6 * u_c, 1e-6 * u_c / model.ship.L_m)
     jacobians = np.empty((len(turns), 3, 3))
     for n, (u, v, r, delta) in enumerate(turns):
-        base = [u, v, r]
-        f0 = model.accelerations(u, v, r, delta, u_c)
-        for k, h in enumerate(steps):
-            moved = list(base)
-            moved[k] += h
-            jacobians[n, :, k] = np.subtract(model.accelerations(*moved, delta, u_c), f0) / h
+        def accelerations(x, delta=delta):
+            return model.accelerations(x[0], x[1], x[2], delta, u_c)
+        jacobians[n] = _jacobian(accelerations, [u, v, r], accelerations([u, v, r]), steps)
     # one batched eigenvalue call: a call per 3x3 matrix costs more than the matrix
     return (np.linalg.eigvals(jacobians).real.max(axis=1) < 0).tolist() if len(turns) else []
 
