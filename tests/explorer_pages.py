@@ -226,6 +226,37 @@ def assert_type_floor(page, root, where, plot_scale=None):
     return smallest
 
 
+def compositor_layers(page):
+    """Return (class of the element, compositing reasons) of each compositor layer of the page (Chromium's own)."""
+    cdp = page.context.new_cdp_session(page)
+    trees = []
+    try:
+        cdp.on("LayerTree.layerTreeDidChange", lambda event: trees.append(event.get("layers") or []))
+        cdp.send("DOM.enable")
+        cdp.send("LayerTree.enable")   # the current tree comes with the next frame
+        page.evaluate("() => new Promise(done => requestAnimationFrame(() => requestAnimationFrame(done)))")
+        page.wait_for_timeout(200)
+        found = []
+        for layer in next(tree for tree in reversed(trees) if tree):
+            reasons = cdp.send("LayerTree.compositingReasons", {"layerId": layer["layerId"]})["compositingReasonIds"]
+            cls = ""
+            if layer.get("backendNodeId"):
+                attributes = cdp.send("DOM.describeNode", {"backendNodeId": layer["backendNodeId"]})["node"].get(
+                    "attributes", [])
+                cls = dict(zip(attributes[::2], attributes[1::2])).get("class", "")
+            found.append((cls, reasons))
+        return found
+    finally:
+        cdp.detach()
+
+
+def assert_no_slider_layers(page, where):
+    """Assert that no slider handle has a compositor layer of its own (each frame re-layers them all)."""
+    layers = compositor_layers(page)
+    sliders = [(cls, reasons) for cls, reasons in layers if "noUi" in cls]
+    assert not sliders, f"{where}: {len(sliders)} of {len(layers)} compositor layers are slider parts: {sliders[:2]}"
+
+
 def screenshot(page, name):
     """Save a 1280x720 screenshot of the page to artifacts/NAME.png."""
     ARTIFACTS.mkdir(exist_ok=True)

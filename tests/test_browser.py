@@ -4,17 +4,20 @@ at 1280x720 with the Lab's file browser open (its default layout).
 One Lab and one browser serve every browser test of a pytest worker (``browser_session``). Each test
 runs its own copy of a lesson, moves the explorer's main sliders with the keyboard, checks that the
 numbers are the library's and that the plot was redrawn, and then checks the layout: nothing cut or
-scrolling sideways, no label truncated, the verdict lines above the 720 px fold - in the notebook's
-type and again after the explorer's *projector* toggle, where no text may be under 16 px. It saves a
-screenshot of each mode to artifacts/, drags the main slider for a second (new plots drawn, the
-explorer answers after) and prints the latencies (key press to new plot; the figures under load are
-test_browser_latency.py's, a measurement of `make bench`). Without Chromium the tests skip - except on CI (CI=true).
+scrolling sideways, no label truncated, no slider handle on a compositor layer of its own (a lesson of
+five explorers had 30 layers, re-layered in every frame of a press), the verdict lines above the 720 px
+fold - in the notebook's type and again after the explorer's *projector* toggle, where no text may be
+under 16 px. It saves a screenshot of each mode to artifacts/, drags the main slider for a second (new
+plots drawn, the explorer answers after) and prints the latencies (key press to new plot; the figures
+under load are test_browser_latency.py's, a measurement of `make bench`). Without Chromium the tests
+skip - except on CI (CI=true).
 """
 import nbformat
 import pytest
 from explorer_pages import (
     assert_drags,
     assert_fits,
+    assert_no_slider_layers,
     assert_shows,
     assert_type_floor,
     fmt,
@@ -42,6 +45,7 @@ def check_layout_in_both_modes(page, explorer, name):
     switch the projector on, assert the fit and the 16 px floor."""
     reset(page, explorer)
     assert_fits(page, explorer, f"{name}, Lab with file browser")
+    assert_no_slider_layers(page, f"{name}, Lab")
     screenshot(page, f"lab_{name}")
     explorer.locator(".explorer-projector").click()
     page.wait_for_function("el => el.classList.contains('present')", arg=explorer.element_handle())
