@@ -13,9 +13,10 @@ press held to its own view's 95th percentile would fail two runs in five by chan
 and would still miss a first press that is always a little slow.
 
 A press is timed in the page, from the key event's time stamp to the ``load`` event of the plot it
-brought (the new PNG decoded, ready to paint). The test's own round trip (Playwright sends the key
-to Chromium and polls the page for the new plot) adds 25-70 ms on a loaded machine that no class
-sees; it is recorded beside (``harness_*``), not held to the bars.
+brought (the new PNG decoded, ready to paint). The page waits for that event rather than being
+polled for the new plot: a poll in every frame is the test's work in the frames it times. The test's
+own round trip (Playwright sends the key to Chromium and awaits that event) adds 10-70 ms on a loaded
+machine that no class sees; it is recorded beside (``harness_*``), not held to the bars.
 
 The figures, with the load average at each measurement and the bars each explorer misses, go to
 artifacts/browser_latency.json and .txt, which `make bench` prints. It is a measurement, marked
@@ -66,14 +67,27 @@ PRESSES_JS = """(el) => {
     el.addEventListener('keydown', e => window.__presses.keys.push(e.timeStamp), true);
     img.addEventListener('load', () => window.__presses.loads.push([performance.now(), img.src]));
 }"""
-# ms from the last key event to the load of the plot now shown, or null while it is not loaded yet.
-LOADED_JS = """([img, old]) => {
-    const p = window.__presses;
-    const load = img.src !== old && p.loads.find(l => l[1] === img.src);
-    if (!load) return null;
-    const key = p.keys.filter(k => k <= load[0]).pop();
-    return key === undefined ? null : load[0] - key;
+# Armed before a press: a promise of the ms from the last key event to the load of the next new plot.
+# It waits for the load event itself: a page polled every frame for the new plot would do the test's
+# work in the very frames it times.
+ARM_JS = """(img) => {
+    const old = img.src;
+    window.__next = new Promise((resolve, reject) => {
+        const timer = setTimeout(() => reject(new Error('no new plot within 30 s')), 30000);
+        const loaded = () => {
+            if (img.src === old) return;
+            img.removeEventListener('load', loaded);
+            clearTimeout(timer);
+            const p = window.__presses;
+            const load = p.loads.filter(l => l[1] === img.src).pop();
+            const key = p.keys.filter(k => k <= load[0]).pop();
+            key === undefined ? reject(new Error('a plot loaded before any key')) : resolve(load[0] - key);
+        };
+        img.addEventListener('load', loaded);
+    });
 }"""
+
+
 def percentile(values, q):
     """Return the q-th percentile (0-100) of values, linearly interpolated."""
     ordered = sorted(values)
@@ -88,14 +102,14 @@ def timed_press(page, explorer, key):
     plot loaded, ms of the test's round trip from sending the key to seeing that plot, ms of the
     kernel's update)."""
     plot = image(explorer)
-    old_src = plot.get_attribute("src")
+    plot.evaluate(ARM_JS)
     explorer.locator(".widget-slider").first.locator(".noUi-handle").focus()
     started = time.perf_counter()
     page.keyboard.press(key)
-    latency = page.wait_for_function(LOADED_JS, arg=[plot.element_handle(), old_src], polling="raf", timeout=30_000)
+    latency = page.evaluate("() => window.__next")
     harness_ms = 1e3 * (time.perf_counter() - started)
     status = explorer.locator(".explorer-status").inner_text()   # "updated in N ms": the kernel's own update
-    return latency.json_value(), harness_ms, float(re.search(r"updated in (\d+) ms", status).group(1))
+    return latency, harness_ms, float(re.search(r"updated in (\d+) ms", status).group(1))
 
 
 def renderer_metrics(cdp):
