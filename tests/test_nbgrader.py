@@ -167,7 +167,8 @@ def _course(tmp_path):
         f"c.Exchange.root = {str(tmp_path / 'exchange')!r}\n"
         "c.ExecutePreprocessor.kernel_name = 'python3'\n"
         # nbgrader's default of 30 s a cell is met by a kernel's first import only on a quiet machine
-        "c.Execute.timeout = 300\n" + FEEDBACK_CONFIG, encoding="utf-8")
+        "c.Execute.timeout = 300\n"
+        "c.ExecutePreprocessor.shutdown_kernel = 'immediate'\n" + FEEDBACK_CONFIG, encoding="utf-8")
     return course, source
 
 

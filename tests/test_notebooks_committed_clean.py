@@ -94,7 +94,7 @@ def test_notebook_asserts_fail_when_the_physics_is_wrong(name):
     path = ROOT / "notebooks" / f"{name}.ipynb"
     nb = nbformat.read(path, as_version=4)
     nb.cells.insert(0, nbformat.v4.new_code_cell(WRONG_SHIP))
-    client = NotebookClient(nb, timeout=120, startup_timeout=180, kernel_name="python3",
+    client = NotebookClient(nb, timeout=120, startup_timeout=180, kernel_name="python3", shutdown_kernel="immediate",
                             resources={"metadata": {"path": str(path.parent)}})
     with pytest.raises(CellExecutionError) as failure:
         client.execute()

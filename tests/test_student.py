@@ -53,7 +53,7 @@ def solution_lines(nb):
 def run(nb, allow_errors=False):
     """Execute nb in a fresh kernel from the repository root (raises CellExecutionError unless allow_errors)."""
     client = NotebookClient(nb, timeout=120, startup_timeout=180, kernel_name="python3", allow_errors=allow_errors,
-                            resources={"metadata": {"path": str(ROOT)}})
+                            shutdown_kernel="immediate", resources={"metadata": {"path": str(ROOT)}})
     client.execute()
     return nb
 
@@ -72,6 +72,22 @@ def digest(folder):
 def edition(tmp_path_factory):
     out = tmp_path_factory.mktemp("student")
     return {p.name: p for p in build_student_edition(out, ROOT / "notebooks", wheel=False)}
+
+
+# The editions run cell by cell past every blank (a kernel each, shared by the tests of this file).
+RUN_THROUGH = ("01_free_fall.ipynb", "02_ball_path.ipynb", "04_nonlinear_abs_model.ipynb")
+
+
+@pytest.fixture(scope="module")
+def run_through(edition):
+    """Return name -> the edition's notebook of that name run to its end past every error (each run once)."""
+    runs = {}
+
+    def get(name):
+        if name not in runs:
+            runs[name] = run(nbformat.read(edition[name], as_version=4), allow_errors=True)
+        return runs[name]
+    return get
 
 
 def test_every_notebook_with_a_marker_is_in_the_edition(edition):
@@ -104,15 +120,22 @@ def test_student_edition_holds_no_solution_line(edition, path):
 
 @pytest.mark.slow  # a kernel per notebook
 @pytest.mark.parametrize("path", MARKED, ids=lambda p: p.name)
-def test_student_notebook_stops_at_its_first_exercise(edition, path):
+def test_student_notebook_stops_at_its_first_exercise(edition, run_through, path):
     nb = nbformat.read(edition[path.name], as_version=4)
     first = next(k for k, c in enumerate(nb.cells) if c.cell_type == "code" and "YOUR CODE HERE" in c.source)
-    with pytest.raises(CellExecutionError):
-        run(nb)
+    if path.name in RUN_THROUGH:
+        # Run All stops at the first cell that fails, and the cells before it ran as in any run: the
+        # notebook run past every error shows where that is, without a kernel of its own.
+        whole = run_through(path.name)
+        assert errors(whole), f"{path.name}: the edition ran to its end without an error"
+        nb = nbformat.v4.new_notebook(cells=whole.cells[:min(errors(whole)) + 1])
+    else:
+        with pytest.raises(CellExecutionError):
+            run(nb)
     # What the student reads (the cell's error output, as the cell guard shows it): the first blank's hint.
     (shown,) = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
     assert shown.ename == "NotImplementedError"
-    assert placeholder_messages(nb)[0] in shown.evalue
+    assert placeholder_messages(nbformat.read(edition[path.name], as_version=4))[0] in shown.evalue
     ran = [k for k, c in enumerate(nb.cells) if c.cell_type == "code" and c.execution_count is not None]
     # A blank number stops its own cell; a blank function stops the next code cell, which calls it.
     after = next((k for k, c in enumerate(nb.cells) if k > first and c.cell_type == "code"), first)
@@ -120,9 +143,9 @@ def test_student_notebook_stops_at_its_first_exercise(edition, path):
 
 
 @pytest.mark.slow  # a kernel per notebook
-@pytest.mark.parametrize("name", ["01_free_fall.ipynb", "02_ball_path.ipynb", "04_nonlinear_abs_model.ipynb"])
-def test_cell_by_cell_past_a_blank_every_dependent_cell_gives_the_placeholders_message(edition, name):
-    nb = run(nbformat.read(edition[name], as_version=4), allow_errors=True)
+@pytest.mark.parametrize("name", RUN_THROUGH)
+def test_cell_by_cell_past_a_blank_every_dependent_cell_gives_the_placeholders_message(run_through, name):
+    nb = run_through(name)
     failed, messages = errors(nb), placeholder_messages(nb)
     assert len(failed) >= 2, "no cell depends on the blank?"
     for k, error in failed.items():

@@ -43,6 +43,9 @@ c.KernelManager.transport_encryption = "auto"
 c.CourseDirectory.ignore = [".ipynb_checkpoints", "*.pyc", "__pycache__", "feedback", ".student-edition"]
 c.ExecutePreprocessor.kernel_name = "python3"
 c.ExecutePreprocessor.timeout = {timeout}
+# A graded notebook's kernel is stopped at once when its run is over: a graceful shutdown waits about
+# 0.5 s per notebook, a fifth of a short notebook's autograde.
+c.ExecutePreprocessor.shutdown_kernel = "immediate"
 # Noise an instructor cannot act on: the gradebook's SQLAlchemy warning, and nbconvert's alt-text
 # warning for every figure of the feedback pages.
 warnings.filterwarnings("ignore", message=".*not in session.*")

@@ -19,8 +19,10 @@ def execute(notebook, timeout_s=300, prelude=None):
     # Curve-encrypted channels where the kernel offers them: no plain-TCP warning from the kernel.
     config = Config({"KernelManager": {"transport_encryption": "auto"}})
     # startup_timeout: a kernel can take over a minute to start on a machine loaded far beyond its cores.
+    # shutdown: the run is over and its outputs are in nb, so the kernel is stopped at once; a graceful
+    # shutdown waits about 0.5 s for each kernel to exit (a fifth of a short notebook's run).
     client = NotebookClient(nb, config=config, timeout=timeout_s, startup_timeout=180, kernel_name="python3",
-                            resources={"metadata": {"path": str(notebook.parent)}})
+                            shutdown_kernel="immediate", resources={"metadata": {"path": str(notebook.parent)}})
     # An event loop of our own, closed at the end (also when run in a worker thread).
     asyncio.run(client.async_execute())
     if prelude:
