@@ -87,8 +87,12 @@ def test_dashboard_starts_warm_fits_follows_the_sliders_and_cleans_up(dashboard,
         # A reload and a close: each page's kernel is shut down; the pool of pre-heated ones stays.
         page.reload(timeout=120_000)
         page.locator(".maneuver-explorer img.explorer-plot").first.wait_for(state="visible", timeout=120_000)
-        page.close()
+        # Closed as a user closes a tab: the page's unload handlers run (Playwright skips them by default,
+        # and the kernel then waited ~30 s for the culler, which tests/test_demo_kernels.py tests).
+        serving = set(dashboard.kernels())       # the pool's and the open page's
+        page.close(run_before_unload=True)
         cleanup_s = dashboard.wait_for_kernels(dashboard.pool_size, CLEANUP_S)
+        assert set(dashboard.kernels()) < serving, "the pool changed instead of the page's kernel going"
         print(f"dashboard: the closed pages' kernels were shut down {cleanup_s:.1f} s after the close")
     finally:
         if not page.is_closed():
