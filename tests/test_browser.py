@@ -2,17 +2,17 @@
 at 1280x720 with the Lab's file browser open (its default layout).
 
 One Lab and one browser serve every browser test of a pytest worker (``browser_session``). Each test
-runs its own copy of a lesson, moves the explorer's main sliders with the keyboard, checks that the
-numbers are the library's and that the plot was redrawn, and then checks the layout: nothing cut or
-scrolling sideways, no label truncated, no slider handle on a compositor layer of its own (a lesson of
-five explorers had 30 layers, re-layered in every frame of a press), the verdict lines above the 720 px
-fold - in the notebook's type and again after the explorer's *projector* toggle, where no text may be
-under 16 px. It saves a screenshot of each mode to artifacts/, drags the main slider for a second (new
-plots drawn, the explorer answers after) and prints the latencies (key press to new plot; the figures
-under load are test_browser_latency.py's, a measurement of `make bench`). Without Chromium the tests
-skip - except on CI (CI=true).
+runs a lesson's explorer cell in a notebook of its own (explorer_pages.explorer_notebook), moves the
+explorer's main sliders with the keyboard, checks that the numbers are the library's and that the plot
+was redrawn, and then checks the layout: nothing cut or scrolling sideways, no label truncated, no
+slider handle on a compositor layer of its own (a lesson of five explorers had 30 layers, re-layered in
+every frame of a press), the verdict lines above the 720 px fold - in the notebook's type and again
+after the explorer's *projector* toggle, where no text may be under 16 px. It saves a screenshot of
+each mode to artifacts/, drags the main slider for a second (new plots drawn, the explorer answers
+after) and prints the latencies (key press to new plot; the figures under load are
+test_browser_latency.py's, a measurement of `make bench`). Without Chromium the tests skip - except on
+CI (CI=true).
 """
-import nbformat
 import pytest
 from explorer_pages import (
     assert_drags,
@@ -20,6 +20,7 @@ from explorer_pages import (
     assert_no_slider_layers,
     assert_shows,
     assert_type_floor,
+    explorer_notebook,
     fmt,
     latencies,
     open_and_run_all,
@@ -80,23 +81,16 @@ def test_run_explorer_in_lab(lab, browser):
     # Rudder 0 -> 0.01 deg (ArrowRight), then speed 15 -> 15.5 kn.
     r1 = straight_run(rudder_deg=0.01).metrics["r_deg_s"]
     r2 = straight_run(rudder_deg=0.01, speed_kn=15.5).metrics["r_deg_s"]
-    drive(browser, lab, lab.copy("04_nonlinear_abs_model.ipynb"), "run_explorer", ("ArrowRight", "ArrowLeft"),
-          [fmt(r1, 3)], 1, [fmt(r2, 3)])
+    drive(browser, lab, explorer_notebook(lab, "04_nonlinear_abs_model.ipynb"), "run_explorer",
+          ("ArrowRight", "ArrowLeft"), [fmt(r1, 3)], 1, [fmt(r2, 3)])
 
 
 def test_variant_explorer_in_lab(lab, browser):
-    # Lesson 05 takes long to run whole in the Lab: its explorer's cell alone, in a notebook beside it.
     # The Nv slider (the first) starts at 1.0 with steps of 0.02: ArrowRight makes it 1.02; then Nr.
-    lesson = nbformat.read(lab.served / "notebooks" / "05_sideslip_penalty.ipynb", as_version=4)
-    cell = next(c for c in lesson.cells if c.cell_type == "code" and "VariantExplorer(" in c.source)
-    notebook = nbformat.v4.new_notebook(metadata=lesson.metadata)
-    notebook.cells = [nbformat.v4.new_code_cell("from IPython.display import display\n"
-                                                "from maneuverlib.ship import default_ship\n\nship = default_ship()"),
-                      nbformat.v4.new_code_cell(cell.source)]
     ship = default_ship()
     nv = variants.trial_metrics(modified(ship, scale={"Nv": 1.02}))
     nv_nr = variants.trial_metrics(modified(ship, scale={"Nv": 1.02, "Nr": 1.02}))
-    drive(browser, lab, lab.write("05_variant_explorer", notebook), "variant_explorer",
+    drive(browser, lab, explorer_notebook(lab, "05_sideslip_penalty.ipynb"), "variant_explorer",
           ("ArrowRight", "ArrowLeft"), [fmt(nv["tactical_diameter_L"], 2), fmt(nv["overshoot_1_deg"], 1)], 1,
           [fmt(nv_nr["tactical_diameter_L"], 2), fmt(nv_nr["overshoot_1_deg"], 1)])
 
@@ -105,7 +99,7 @@ def test_circle_explorer_in_lab(lab, browser):
     # The rudder slider starts at 35 deg (its maximum): ArrowLeft moves it to 34 deg; then 15.5 kn.
     m1 = circle_test(rudder_deg=34, duration_s=_circle_duration(15.0)).metrics
     m2 = circle_test(rudder_deg=34, speed_kn=15.5, duration_s=_circle_duration(15.5)).metrics
-    drive(browser, lab, lab.copy("06_circle_test.ipynb"), "circle_explorer", ("ArrowLeft", "ArrowRight"),
+    drive(browser, lab, explorer_notebook(lab, "06_circle_test.ipynb"), "circle_explorer", ("ArrowLeft", "ArrowRight"),
           [f"{m1['advance_m']:.0f} m", f"{m1['tactical_diameter_m']:.0f} m"], 1,
           [f"{m2['advance_m']:.0f} m", f"{m2['tactical_diameter_m']:.0f} m"])
 
@@ -114,5 +108,5 @@ def test_zigzag_explorer_in_lab(lab, browser):
     # The rudder slider starts at 10 deg: ArrowRight moves it to 11 deg (an 11/10 zig-zag); then 15.5 kn.
     m1 = zigzag_test(rudder_deg=11, heading_deg=10, reversals=3).metrics
     m2 = zigzag_test(rudder_deg=11, heading_deg=10, reversals=3, speed_kn=15.5).metrics
-    drive(browser, lab, lab.copy("07_zigzag_test.ipynb"), "zigzag_explorer", ("ArrowRight", "ArrowLeft"),
+    drive(browser, lab, explorer_notebook(lab, "07_zigzag_test.ipynb"), "zigzag_explorer", ("ArrowRight", "ArrowLeft"),
           [f"{x:.1f}" for x in m1["overshoots_deg"]], 2, [f"{x:.1f}" for x in m2["overshoots_deg"]])

@@ -1,12 +1,22 @@
 """Notebook 08's explorer in a real browser (JupyterLab + Chromium at 1280x720, file browser open), with
-the shared Lab and browser of browser_session: run a copy of the lesson, move the Nr slider with the
-keyboard, check that the readout shows the library's numbers, report the latency (key press to new
-plot), then check the layout in both modes (test_browser.check_layout_in_both_modes).
+the shared Lab and browser of browser_session: run the lesson's explorer cell
+(explorer_pages.explorer_notebook), move the Nr slider with the keyboard, check that the readout shows
+the library's numbers, report the latency (key press to new plot), then check the layout in both modes
+(test_browser.check_layout_in_both_modes).
 
 Skips without Chromium, fails on CI (CI=true) as the other browser tests do.
 """
 import pytest
-from explorer_pages import assert_drags, assert_shows, fmt, latencies, open_and_run_all, press, report
+from explorer_pages import (
+    assert_drags,
+    assert_shows,
+    explorer_notebook,
+    fmt,
+    latencies,
+    open_and_run_all,
+    press,
+    report,
+)
 from test_browser import check_layout_in_both_modes
 
 from maneuverlib import modified, steady_turn_curve
@@ -31,7 +41,7 @@ def test_stability_explorer_follows_the_nr_slider(lab, browser):
     assert set(_readout(default)).isdisjoint(_readout(scaled))   # the readout must change
     page = browser.new_page()
     try:
-        explorer = open_and_run_all(page, lab, lab.copy(NOTEBOOK))
+        explorer = open_and_run_all(page, lab, explorer_notebook(lab, NOTEBOOK))
         assert_shows(explorer.locator(".explorer-metrics").inner_text(), _readout(default))
         times = latencies(page, explorer, 0, ("ArrowRight", "ArrowLeft"))   # six moves: back at 1.0
         _, text = press(page, explorer, 0, "ArrowRight")
