@@ -155,21 +155,24 @@ def run_all(page):
     page.locator('li[data-command="runmenu:run-all"]').click()
 
 
-def explorer_notebook(lab, lesson):
-    """Write a notebook of a lesson's explorer cell alone (its assertions on the lesson's own results
-    left out), after a cell that loads the ship as the lessons do; return its Lab path.
+def explorer_notebook(lab, *lessons):
+    """Write a notebook of the lessons' explorer cells alone (their assertions on the lesson's own
+    results left out), one per cell after a cell that loads the ship as the lessons do; return its Lab path.
 
     The lessons run whole under nbval, and one runs whole in the Lab (tests/test_workspace.py); an
     explorer needs only the ship, and a whole lesson's run in the Lab took 2-10 s of each test."""
     import nbformat
-    source = nbformat.read(lab.served / "notebooks" / lesson, as_version=4)
-    (cell,) = [c for c in source.cells if c.cell_type == "code" and "display(" in c.source and "Explorer(" in c.source]
-    notebook = nbformat.v4.new_notebook(metadata=source.metadata)
+    notebook = nbformat.v4.new_notebook()
     notebook.cells = [nbformat.v4.new_code_cell("from IPython.display import display\n"
-                                                "from maneuverlib import load_ship\n\nship = load_ship()"),
-                      nbformat.v4.new_code_cell("\n".join(line for line in cell.source.splitlines()
-                                                          if not line.startswith("assert ")))]
-    return lab.write(f"{lesson[:2]}_explorer", notebook)
+                                                "from maneuverlib import load_ship\n\nship = load_ship()")]
+    for lesson in lessons:
+        source = nbformat.read(lab.served / "notebooks" / lesson, as_version=4)
+        notebook.metadata = source.metadata
+        (cell,) = [c for c in source.cells
+                   if c.cell_type == "code" and "display(" in c.source and "Explorer(" in c.source]
+        notebook.cells.append(nbformat.v4.new_code_cell("\n".join(
+            line for line in cell.source.splitlines() if not line.startswith("assert "))))
+    return lab.write("explorers", notebook)
 
 
 def open_and_run_all(page, lab, path):

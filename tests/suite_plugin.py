@@ -52,7 +52,7 @@ SLOW = {
 LONGEST_FIRST = ("test_nbgrader.py", "test_binder.py", "test_browser.py", "test_student.py",
                  "test_browser_dashboard.py", "test_hub.py", "test_explorers.py", "test_claims.py",
                  "test_figures.py", "test_wheel.py", "test_site.py", "test_workspace.py",
-                 "test_browser_stability.py", "test_notebooks_committed_clean.py")
+                 "test_notebooks_committed_clean.py")
 RUN_VARIABLE = "MANEUVERLIB_TEST_RUN"     # the same name as in tests/executed.py (which imports no pytest)
 
 

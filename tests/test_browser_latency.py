@@ -22,7 +22,7 @@ The figures, with the load average at each measurement and the bars each explore
 artifacts/browser_latency.json and .txt, which `make bench` prints. It is a measurement, marked
 ``bench``: `make bench BENCH_ARGS=--browser` runs it (about 2.5 min, a core kept busy all along),
 `make test` does not - that every explorer answers presses and a drag and still answers after is
-asserted by the Lab's browser tests (tests/test_browser.py, test_browser_stability.py). The bars are reported, not
+asserted by the Lab's browser tests (tests/test_browser.py). The bars are reported, not
 asserted: how fast a press is answered depends on everything else the machine runs (CI's 2 cores
 run the suite's other worker beside this test and the busy process), and a suite that passes or
 fails with the load would be a timed unit test. What is asserted is that every explorer answered
