@@ -172,7 +172,8 @@ def autograde_per_student(students=4):
             f"c = get_config()\nc.CourseDirectory.root = {str(course)!r}\n"
             f"c.CourseDirectory.db_url = 'sqlite:///{course / 'gradebook.db'}'\n"
             f"c.Exchange.root = {str(Path(scratch) / 'exchange')!r}\n"
-            "c.ExecutePreprocessor.kernel_name = 'python3'\n", encoding="utf-8")
+            "c.ExecutePreprocessor.kernel_name = 'python3'\n"
+            "c.ExecutePreprocessor.shutdown_kernel = 'immediate'\n", encoding="utf-8")   # as the course's config
 
         def nbgrader(*args):
             start = time.perf_counter()

@@ -4,10 +4,11 @@
 
 - ``scratch``: a scratch folder (HOME, TMPDIR, Chromium's profile, the served copy).
 - ``browser``: a Playwright persistent context of Debian's Chromium at 1280x720.
-- ``lab``: a :class:`Lab` serving a temporary copy of ``notebooks/`` on 127.0.0.1. A test opens its
-  own copy of the notebook it runs (``lab.open(page, notebook)``), in a fresh Lab layout with the
-  file browser open (the Lab's default), and the test's kernels are shut down after it
-  (``lab.shutdown_kernels()``), so no test sees another's kernel, layout or edits.
+- ``lab``: a :class:`Lab` serving a temporary copy of ``notebooks/`` on 127.0.0.1. A test (or a
+  module's fixture, as in test_browser.py, whose tests share one page and each move only their own
+  explorer) writes its own copy of the notebook it runs (``lab.copy``, ``lab.write``), opens it in a
+  fresh Lab layout with the file browser open (the Lab's default), and shuts its kernels down after
+  it (``lab.shutdown_kernels()``), so no test sees another test's or module's kernel, layout or edits.
 
 Without Chromium or Playwright the fixtures skip the test, except on CI (CI=true), where a skip would
 hide a failure (``offline_browser.require_browser``).
@@ -228,6 +229,19 @@ class Dashboard:
                     return
             time.sleep(0.25)
         raise TimeoutError(f"the dashboard's kernel pool was not warm within {timeout_s} s")
+
+    def settled_kernels(self, count, timeout_s, quiet_s=2.0):
+        """Return the set of the server's kernels once there are count of them and none came or went
+        for quiet_s; raise AssertionError after timeout_s."""
+        start_s, last, since = time.monotonic(), None, None
+        while time.monotonic() - start_s < timeout_s:
+            kernels = set(self.kernels())
+            if kernels != last:
+                last, since = kernels, time.monotonic()
+            elif len(kernels) == count and time.monotonic() - since >= quiet_s:
+                return kernels
+            time.sleep(0.25)
+        raise AssertionError(f"{len(self.kernels())} kernels, not a settled {count}, within {timeout_s:.0f} s")
 
     def wait_for_kernels(self, count, timeout_s):
         """Return the seconds until the server has count kernels; raise AssertionError after timeout_s."""

@@ -159,8 +159,9 @@ def explorer_notebook(lab, *lessons):
     """Write a notebook of the lessons' explorer cells alone (their assertions on the lesson's own
     results left out), one per cell after a cell that loads the ship as the lessons do; return its Lab path.
 
-    The lessons run whole under nbval, and one runs whole in the Lab (tests/test_workspace.py); an
-    explorer needs only the ship, and a whole lesson's run in the Lab took 2-10 s of each test."""
+    The lessons run whole as the suite's notebook items (tests/executed.py), their explorer cells'
+    assertions included; an explorer needs only the ship, and a whole lesson's run in the Lab took 2-10 s
+    of each browser test. (No lesson with an explorer runs whole in the Lab: test_workspace.py runs 01.)"""
     import nbformat
     notebook = nbformat.v4.new_notebook()
     notebook.cells = [nbformat.v4.new_code_cell("from IPython.display import display\n"
@@ -254,8 +255,10 @@ def compositor_layers(page):
         cdp.on("LayerTree.layerTreeDidChange", lambda event: trees.append(event.get("layers") or []))
         cdp.send("DOM.enable")
         cdp.send("LayerTree.enable")   # the current tree comes with the next frame
-        page.evaluate("() => new Promise(done => requestAnimationFrame(() => requestAnimationFrame(done)))")
-        page.wait_for_timeout(200)
+        deadline = time.monotonic() + 5
+        while not any(trees):
+            assert time.monotonic() < deadline, "Chromium sent no layer tree within 5 s"
+            page.evaluate("() => new Promise(done => requestAnimationFrame(() => requestAnimationFrame(done)))")
         found = []
         for layer in next(tree for tree in reversed(trees) if tree):
             reasons = cdp.send("LayerTree.compositingReasons", {"layerId": layer["layerId"]})["compositingReasonIds"]

@@ -50,7 +50,7 @@ SLOW = {
 # The longest test files, longest first (pytest --durations, December 2026): handed out first, the
 # longest-processing-time-first rule, so that no long file starts last beside an idle worker.
 LONGEST_FIRST = ("test_nbgrader.py", "test_binder.py", "test_browser.py", "test_student.py",
-                 "test_browser_dashboard.py", "test_hub.py", "test_explorers.py", "test_claims.py",
+                 "test_hub.py", "test_browser_dashboard.py", "test_explorers.py", "test_claims.py",
                  "test_figures.py", "test_wheel.py", "test_site.py", "test_workspace.py",
                  "test_notebooks_committed_clean.py")
 RUN_VARIABLE = "MANEUVERLIB_TEST_RUN"     # the same name as in tests/executed.py (which imports no pytest)

@@ -3,16 +3,17 @@ at 1280x720 with the Lab's file browser open (its default layout).
 
 One Lab and one browser serve every browser test of a pytest worker (``browser_session``), and one page
 serves the tests of this file: it runs the explorer cells of lessons 04-08 in a notebook of their own
-(explorer_pages.explorer_notebook; the lessons run whole under nbval, and one in the Lab in
-test_workspace.py). Each test moves only its own explorer's main sliders with the keyboard, checks that
-the numbers are the library's and that the plot was redrawn, and then checks the layout: nothing cut or
-scrolling sideways, no label truncated, no slider handle on a compositor layer of its own (a lesson of
-five explorers had 30 layers, re-layered in every frame of a press), the verdict lines above the 720 px
-fold - in the notebook's type and again after the explorer's *projector* toggle, where no text may be
-under 16 px. It saves a screenshot of each mode to artifacts/, drags the main slider for a second (new
-plots drawn, the explorer answers after) and prints the latencies (key press to new plot; the figures
-under load are test_browser_latency.py's, a measurement of `make bench`). Without Chromium the tests
-skip - except on CI (CI=true).
+(explorer_pages.explorer_notebook; the lessons run whole as the suite's notebook items, and lesson 01
+whole in the Lab in test_workspace.py). Each test moves only its own explorer's main sliders with the
+keyboard, checks that the numbers are the library's and that the plot was redrawn, and then checks the
+layout: nothing cut or scrolling sideways, no label truncated, no slider handle on a compositor layer
+of its own (this page of five explorers had 30 layers, re-layered in every frame of a press), the
+verdict lines above the 720 px fold - in the notebook's type and again after the explorer's *projector*
+toggle, where no text may be under 16 px, after which the projector is switched off again. It saves a
+screenshot of each mode to artifacts/, drags the main slider for a second (new plots drawn, the
+explorer answers after) and prints the latencies (key press to new plot; the figures under load are
+test_browser_latency.py's, a measurement of `make bench`). Without Chromium the tests skip - except on
+CI (CI=true).
 """
 import pytest
 from explorer_pages import (
@@ -60,6 +61,10 @@ def check_layout_in_both_modes(page, explorer, name):
     assert_type_floor(page, explorer, f"{name}, Lab, projector", plot_scale=geometry["plot_scale"])
     to_top(page, explorer)
     screenshot(page, f"lab_{name}_present")
+    # The page is shared by this file's tests: the next explorer's checks see this one in its own type.
+    explorer.locator(".explorer-projector").click()
+    page.wait_for_function("el => !el.classList.contains('present')", arg=explorer.element_handle())
+    page.locator(".jp-StatusBar-Widget", has_text="Idle").first.wait_for(timeout=60_000)
 
 
 @pytest.fixture(scope="module")

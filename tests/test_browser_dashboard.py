@@ -89,10 +89,12 @@ def test_dashboard_starts_warm_fits_follows_the_sliders_and_cleans_up(dashboard,
         page.locator(".maneuver-explorer img.explorer-plot").first.wait_for(state="visible", timeout=120_000)
         # Closed as a user closes a tab: the page's unload handlers run (Playwright skips them by default,
         # and the kernel then waited ~30 s for the culler, which tests/test_demo_kernels.py tests).
-        serving = set(dashboard.kernels())       # the pool's and the open page's
+        # The pool (refilled a second after the page took its kernel) and the open page's kernel, settled:
+        serving = dashboard.settled_kernels(dashboard.pool_size + 1, CLEANUP_S)
         page.close(run_before_unload=True)
         cleanup_s = dashboard.wait_for_kernels(dashboard.pool_size, CLEANUP_S)
-        assert set(dashboard.kernels()) < serving, "the pool changed instead of the page's kernel going"
+        gone, kept = serving - set(dashboard.kernels()), set(dashboard.kernels()) - serving
+        assert len(gone) == 1 and not kept, f"expected the page's one kernel to go, the pool to stay: {gone}, {kept}"
         print(f"dashboard: the closed pages' kernels were shut down {cleanup_s:.1f} s after the close")
     finally:
         if not page.is_closed():

@@ -15,8 +15,8 @@ and would still miss a first press that is always a little slow.
 A press is timed in the page, from the key event's time stamp to the ``load`` event of the plot it
 brought (the new PNG decoded, ready to paint). The page waits for that event rather than being
 polled for the new plot: a poll in every frame is the test's work in the frames it times. The test's
-own round trip (Playwright sends the key to Chromium and awaits that event) adds 10-70 ms on a loaded
-machine that no class sees; it is recorded beside (``harness_*``), not held to the bars.
+own round trip (Playwright sends the key to Chromium and awaits that event) adds 2-15 ms under load
+(December 2026) that no class sees; it is recorded beside (``harness_*``), not held to the bars.
 
 The figures, with the load average at each measurement and the bars each explorer misses, go to
 artifacts/browser_latency.json and .txt, which `make bench` prints. It is a measurement, marked
@@ -48,8 +48,8 @@ pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.bench]
 
 ROUNDS, PRESSES = 3, 8
 # The renderer's main-thread work per press (it shares the free core with the kernel): figure key ->
-# (Chromium's counter, scale to ms or count). The harness's polling for the new plot is in it, alike
-# in the Lab and the dashboard.
+# (Chromium's counter, scale to ms or count). The harness's own calls (one to arm a press, one to await
+# its plot, the locators around them) are in it, alike in the Lab and the dashboard.
 RENDERER = {"task_ms": ("TaskDuration", 1e3), "script_ms": ("ScriptDuration", 1e3),
             "layout_ms": ("LayoutDuration", 1e3), "style_ms": ("RecalcStyleDuration", 1e3),
             "layouts": ("LayoutCount", 1), "style_recalcs": ("RecalcStyleCount", 1)}
@@ -73,13 +73,17 @@ PRESSES_JS = """(el) => {
 ARM_JS = """(img) => {
     const old = img.src;
     window.__next = new Promise((resolve, reject) => {
-        const timer = setTimeout(() => reject(new Error('no new plot within 30 s')), 30000);
+        const timer = setTimeout(() => {
+            img.removeEventListener('load', loaded);
+            reject(new Error('no new plot within 30 s'));
+        }, 30000);
         const loaded = () => {
             if (img.src === old) return;
             img.removeEventListener('load', loaded);
             clearTimeout(timer);
             const p = window.__presses;
             const load = p.loads.filter(l => l[1] === img.src).pop();
+            if (load === undefined) return reject(new Error('the page recorded no load of the new plot'));
             const key = p.keys.filter(k => k <= load[0]).pop();
             key === undefined ? reject(new Error('a plot loaded before any key')) : resolve(load[0] - key);
         };

@@ -71,7 +71,8 @@ def test_one_command_sets_up_config_source_and_students(tmp_path, capsys):
     config = (course / "nbgrader_config.py").read_text(encoding="utf-8")
     for setting in (f"c.CourseDirectory.course_id = {COURSE_ID!r}", f"c.CourseDirectory.root = {str(course)!r}",
                     f"c.Exchange.root = {str(course / 'exchange')!r}", 'transport_encryption = "auto"',
-                    "not in session", "Alternative text is missing", '".student-edition"'):
+                    "not in session", "Alternative text is missing", '".student-edition"',
+                    'c.ExecutePreprocessor.shutdown_kernel = "immediate"'):
         assert setting in config, setting
     compile(config, "nbgrader_config.py", "exec")
     with Gradebook(f"sqlite:///{course / 'gradebook.db'}") as gradebook:

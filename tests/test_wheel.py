@@ -77,7 +77,7 @@ def test_a_notebook_runs_against_the_installed_package(installed):
               "from maneuverlib.datafiles import data_path; print(data_path('vlcc.toml'))\n"
               "from nbclient import NotebookClient; import nbformat\n"
               "nb = nbformat.read(sys.argv[1], as_version=4)\n"
-              "NotebookClient(nb, timeout=120, kernel_name='python3').execute(cwd='.')\n"
+              "NotebookClient(nb, timeout=120, kernel_name='python3', shutdown_kernel='immediate').execute(cwd='.')\n"
               "print('ran', len(nb.cells))")
     out = run_installed(installed, "-c", script, str(notebook), str(site))
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-3000:]

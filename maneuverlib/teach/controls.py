@@ -165,7 +165,7 @@ def explorer_css(scope, plot_px, present, metrics_beside_plot=False):
             f"{s} .explorer-table td + td {{white-space: nowrap}} "
             f"{s} .widget-toggle-button {{padding: 0 10px; min-width: 0}} "
             # ipywidgets gives every slider's handle a compositor layer of its own (will-change,
-            # backface-visibility): a lesson with five explorers had 30 layers, and each frame of a press
+            # backface-visibility): a page of the five explorers had 30 layers, and each frame of a press
             # re-layered them all. A handle that moves by a key press is repainted just as fast.
             f"{s} .widget-slider .noUi-origin, {s} .widget-slider .noUi-connect {{will-change: auto}} "
             f"{s} .widget-slider .noUi-handle {{backface-visibility: visible}} "
