@@ -61,10 +61,6 @@ def scratch_env(scratch):
     settings.mkdir(parents=True, exist_ok=True)
     (settings / "notification.jupyterlab-settings").write_text(
         json.dumps({"fetchNews": "false", "checkForUpdates": False}))
-    # Lab renders only the cells in view by default; the tests look for the last cell's widgets.
-    notebook = settings.parent / "notebook-extension"
-    notebook.mkdir(exist_ok=True)
-    (notebook / "tracker.jupyterlab-settings").write_text(json.dumps({"windowingMode": "none"}))
     (scratch / "tmp").mkdir(exist_ok=True)
     env = dict(os.environ, HOME=str(home), TMPDIR=str(scratch / "tmp"),
                JUPYTERLAB_SETTINGS_DIR=str(home / ".jupyter" / "lab" / "user-settings"))
