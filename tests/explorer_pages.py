@@ -10,6 +10,9 @@ from browser_session import ARTIFACTS, VIEWPORT
 from maneuverlib.teach.controls import FONT_PT, PRESENT_MIN_PX
 
 MOVES = 6   # each answered with a new plot; the latency under load is measured by `make bench`
+# The lessons with an explorer, in the order of maneuverlib.teach.explorers.ALL (explorer_notebook's cells).
+EXPLORER_LESSONS = ("04_nonlinear_abs_model.ipynb", "05_sideslip_penalty.ipynb", "06_circle_test.ipynb",
+                    "07_zigzag_test.ipynb", "08_course_stability.ipynb")
 FOLD_PX = VIEWPORT["height"]
 
 # The page's geometry of one explorer (el = its .maneuver-explorer box).

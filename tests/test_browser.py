@@ -17,6 +17,7 @@ CI (CI=true).
 """
 import pytest
 from explorer_pages import (
+    EXPLORER_LESSONS,
     assert_drags,
     assert_fits,
     assert_no_slider_layers,
@@ -38,8 +39,6 @@ from maneuverlib.ship import default_ship, load_ship
 from maneuverlib.teach.stability_explorer import loop_height_deg_s
 
 pytestmark = pytest.mark.browser
-LESSONS = ("04_nonlinear_abs_model.ipynb", "05_sideslip_penalty.ipynb", "06_circle_test.ipynb", "07_zigzag_test.ipynb",
-           "08_course_stability.ipynb")   # the explorers on the page, in this order
 
 
 def _circle_duration(speed_kn):
@@ -73,8 +72,8 @@ def explorers_page(lab, browser):
     one kernel for this file's tests, each of which moves only its own explorer."""
     page = browser.new_page()
     try:
-        open_and_run_all(page, lab, explorer_notebook(lab, *LESSONS))
-        page.locator(".maneuver-explorer").nth(len(LESSONS) - 1).locator("img.explorer-plot").wait_for()
+        open_and_run_all(page, lab, explorer_notebook(lab, *EXPLORER_LESSONS))
+        page.locator(".maneuver-explorer").nth(len(EXPLORER_LESSONS) - 1).locator("img.explorer-plot").wait_for()
         yield page
     finally:
         page.close()
@@ -83,7 +82,7 @@ def explorers_page(lab, browser):
 
 def explorer_of(page, lesson):
     """Return the locator of a lesson's explorer on the explorers page, scrolled to the top of the view."""
-    explorer = page.locator(".maneuver-explorer").nth(LESSONS.index(lesson))
+    explorer = page.locator(".maneuver-explorer").nth(EXPLORER_LESSONS.index(lesson))
     to_top(page, explorer)
     return explorer
 

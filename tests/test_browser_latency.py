@@ -37,10 +37,9 @@ import subprocess
 import sys
 import time
 
-import nbformat
 import pytest
 from browser_session import ARTIFACTS
-from explorer_pages import image, measure_drag, open_and_run_all, press, to_top
+from explorer_pages import EXPLORER_LESSONS, explorer_notebook, image, measure_drag, open_and_run_all, press, to_top
 
 from maneuverlib.teach.explorers import ALL
 
@@ -225,17 +224,6 @@ def first_press_summary(figures):
             f"{kernel}); the views' medians: median {statistics.median(medians):.0f} ms")
 
 
-def all_explorers_notebook():
-    """Return a notebook that shows the five explorers, one per cell."""
-    cells = [nbformat.v4.new_code_cell("from IPython.display import display\n"
-                                       "from maneuverlib.teach.explorers import ALL")]
-    cells += [nbformat.v4.new_code_cell(f"display(ALL[{k}]())") for k in range(len(ALL))]
-    notebook = nbformat.v4.new_notebook()
-    notebook.cells = cells
-    notebook.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
-    return notebook
-
-
 def test_key_press_and_drag_latency_under_load(lab, dashboard, browser):
     quiet_load = os.getloadavg()[0]
     busy = busy_core()
@@ -243,7 +231,7 @@ def test_key_press_and_drag_latency_under_load(lab, dashboard, browser):
     page = browser.new_page()
     try:
         time.sleep(2)
-        first = open_and_run_all(page, lab, lab.write("explorers_latency", all_explorers_notebook()))
+        first = open_and_run_all(page, lab, explorer_notebook(lab, *EXPLORER_LESSONS))
         assert first.locator("img.explorer-plot").is_visible()
         page.locator(".maneuver-explorer").nth(len(ALL) - 1).locator("img.explorer-plot").wait_for()
         for k, cls in enumerate(ALL):
